@@ -1,0 +1,493 @@
+//! The case schema. Key names are a contract; add keys, rename none.
+
+use serde::{Deserialize, Deserializer, Serialize};
+
+use super::CaseError;
+
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Case {
+    pub bearing: BearingConfig,
+    pub cage: CageConfig,
+    pub housing: HousingConfig,
+    pub inner_race: InnerRaceConfig,
+    pub operating: OperatingConfig,
+    pub traction: TractionConfig,
+    /// Zero or more defects: a single `[defect]` table or `[[defect]]` tables.
+    #[serde(default, deserialize_with = "one_or_many", skip_serializing_if = "Vec::is_empty")]
+    pub defect: Vec<DefectConfig>,
+    pub simulation: SimulationConfig,
+}
+
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct BearingConfig {
+    pub preset: String,
+    pub balls: u32,
+    pub ball_diameter_m: f64,
+    pub pitch_diameter_m: f64,
+    pub contact_angle_deg: f64,
+    pub inner_groove_curvature: f64,
+    pub outer_groove_curvature: f64,
+    pub radial_clearance_m: f64,
+    pub youngs_modulus_pa: f64,
+    pub poisson_ratio: f64,
+    pub density_kg_m3: f64,
+    pub ball_race_damping_ns_m: f64,
+}
+
+#[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum Guidance {
+    Outer,
+    Inner,
+}
+
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct CageConfig {
+    /// δ_bp: how far a ball centre may move from its pocket centre before contact.
+    pub pocket_clearance_m: f64,
+    /// Radial clearance between the cage and its guiding land.
+    pub guide_clearance_m: f64,
+    pub guidance: Guidance,
+    /// Cage material *(assumed brass)*.
+    pub density_kg_m3: f64,
+    pub youngs_modulus_pa: f64,
+    pub poisson_ratio: f64,
+    /// Ring radii and width; absent = d_m/2 ∓ 0.35 D and 1.0 D *(assumed)*.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub inner_radius_m: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub outer_radius_m: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub width_m: Option<f64>,
+    /// Explicit mass and polar inertia; absent = from the ring minus pocket holes.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mass_kg: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub polar_inertia_kg_m2: Option<f64>,
+    /// μ_bc, ball/pocket friction *(assumed 0.1)*.
+    pub pocket_friction: f64,
+    /// μ_cg, cage/land friction *(assumed 0.1)*.
+    pub land_friction: f64,
+    /// Land width l for Palmgren's line contact; absent = 0.3 D *(assumed)*.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub land_width_m: Option<f64>,
+    /// Damping of the ball/pocket and cage/land contacts *(assumed)*.
+    pub pocket_damping_ns_m: f64,
+    pub land_damping_ns_m: f64,
+    /// Sliding speed over which Coulomb friction at cage contacts ramps up
+    /// from zero *(assumed; regularises the sign function)*.
+    pub friction_regularization_m_s: f64,
+}
+
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct HousingConfig {
+    pub mass_kg: f64,
+    pub stiffness_n_m: f64,
+    pub damping_ns_m: f64,
+}
+
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct InnerRaceConfig {
+    pub mass_kg: f64,
+}
+
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct OperatingConfig {
+    pub shaft_rpm: f64,
+    pub axial_load_n: f64,
+    pub radial_load_n: f64,
+    /// Azimuth of the radial load on the inner race, measured like θ (from +z
+    /// towards +y); 180° is −z, the default.
+    pub radial_load_azimuth_deg: f64,
+}
+
+#[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum TractionModel {
+    Simple,
+    Gupta,
+    Smooth,
+}
+
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct TractionConfig {
+    pub model: TractionModel,
+    pub mu_inf: f64,
+    pub u_m_m_s: f64,
+    /// Gupta curve: μ at zero slip and its peak μ(u_m).
+    pub mu_0: f64,
+    pub mu_max: f64,
+    /// Strips along the major axis of each contact ellipse.
+    pub strips: u32,
+}
+
+#[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq, Eq, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum DefectRace {
+    #[default]
+    None,
+    Outer,
+    Inner,
+    Ball,
+}
+
+#[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq, Eq, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum BallModel {
+    /// The ball's circle against the pit profile (MODEL.md §6, Eqs. 15–19).
+    #[default]
+    Finite,
+    /// The ball as a point: the pit only adds clearance under its centre.
+    Point,
+}
+
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct DefectConfig {
+    pub race: DefectRace,
+    pub width_m: f64,
+    pub depth_m: f64,
+    /// Centre azimuth θ_d (outer), θ_d0 at t = 0 (inner), or the spall's
+    /// position on the ball's circumference at t = 0 (ball).
+    pub angle_deg: f64,
+    /// For `race = "ball"`: which ball (1-based).
+    pub ball: u32,
+    pub ball_model: BallModel,
+}
+
+impl Default for DefectConfig {
+    fn default() -> Self {
+        Self {
+            race: DefectRace::None,
+            width_m: 1.0e-3,
+            depth_m: 0.1e-3,
+            angle_deg: 0.0,
+            ball: 1,
+            ball_model: BallModel::Finite,
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum Integrator {
+    Rk4,
+    Rkf45,
+}
+
+#[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum Backend {
+    Auto,
+    Gpu,
+    Cpu,
+}
+
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct SimulationConfig {
+    /// Recorded time after the settling time.
+    pub duration_s: f64,
+    /// Simulated, then discarded, before recording starts.
+    pub settle_s: f64,
+    /// Fixed RK4 step; the output grid for RKF45, which may sub-step it.
+    pub step_s: f64,
+    /// Housing-signal rate: 1/(output_rate_hz · step_s) must be an integer.
+    pub output_rate_hz: f64,
+    pub integrator: Integrator,
+    pub backend: Backend,
+    /// RKF45 relative and absolute tolerances (absolute in state units).
+    pub rtol: f64,
+    pub atol: f64,
+    /// Include the gyroscopic moment in the quasi-static start.
+    pub gyroscopic_start: bool,
+}
+
+fn one_or_many<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<DefectConfig>, D::Error> {
+    #[derive(Deserialize)]
+    #[serde(untagged)]
+    enum OneOrMany {
+        One(DefectConfig),
+        Many(Vec<DefectConfig>),
+    }
+    Ok(match OneOrMany::deserialize(d).map_err(|_| {
+        serde::de::Error::custom(
+            "`defect` must be a [defect] table or [[defect]] tables with keys race, width_m, depth_m, angle_deg, ball, ball_model",
+        )
+    })? {
+        OneOrMany::One(d) => vec![d],
+        OneOrMany::Many(v) => v,
+    })
+}
+
+// ---------------------------------------------------------------- validation
+
+fn positive(key: &str, v: f64) -> Result<(), CaseError> {
+    if v > 0.0 && v.is_finite() {
+        Ok(())
+    } else {
+        Err(CaseError::range(key, v, "must be a finite number > 0"))
+    }
+}
+
+fn non_negative(key: &str, v: f64) -> Result<(), CaseError> {
+    if v >= 0.0 && v.is_finite() {
+        Ok(())
+    } else {
+        Err(CaseError::range(key, v, "must be a finite number ≥ 0"))
+    }
+}
+
+fn within(key: &str, v: f64, lo: f64, hi: f64, what: &str) -> Result<(), CaseError> {
+    if v >= lo && v <= hi {
+        Ok(())
+    } else {
+        Err(CaseError::range(key, v, format!("must lie in [{lo}, {hi}] ({what})")))
+    }
+}
+
+impl BearingConfig {
+    pub fn validate(&self) -> Result<(), CaseError> {
+        if !(3..=200).contains(&self.balls) {
+            return Err(CaseError::range("bearing.balls", self.balls, "must be an integer in [3, 200]"));
+        }
+        positive("bearing.ball_diameter_m", self.ball_diameter_m)?;
+        positive("bearing.pitch_diameter_m", self.pitch_diameter_m)?;
+        if self.ball_diameter_m >= self.pitch_diameter_m {
+            return Err(CaseError::range(
+                "bearing.ball_diameter_m",
+                self.ball_diameter_m,
+                format!("must be < bearing.pitch_diameter_m = {}", self.pitch_diameter_m),
+            ));
+        }
+        // Adjacent ball centres are a chord d_m sin(π/z) apart; z·D ≥ π·d_m is the
+        // coarse form of the same condition.
+        let chord = self.pitch_diameter_m * (std::f64::consts::PI / self.balls as f64).sin();
+        if self.ball_diameter_m >= chord {
+            return Err(CaseError::range(
+                "bearing.balls",
+                self.balls,
+                format!(
+                    "{} balls of D = {} m overlap on a pitch circle of {} m (need D < d_m·sin(π/z) = {:.6} m)",
+                    self.balls, self.ball_diameter_m, self.pitch_diameter_m, chord
+                ),
+            ));
+        }
+        within("bearing.contact_angle_deg", self.contact_angle_deg, 0.0, 60.0, "free contact angle in degrees")?;
+        for (key, f) in [
+            ("bearing.inner_groove_curvature", self.inner_groove_curvature),
+            ("bearing.outer_groove_curvature", self.outer_groove_curvature),
+        ] {
+            if !(f > 0.5 && f < 1.0) {
+                return Err(CaseError::range(key, f, "must lie in (0.5, 1.0): groove radius over ball diameter"));
+            }
+        }
+        within(
+            "bearing.radial_clearance_m",
+            self.radial_clearance_m,
+            0.0,
+            0.1 * self.ball_diameter_m,
+            "diametral clearance, at most D/10",
+        )?;
+        positive("bearing.youngs_modulus_pa", self.youngs_modulus_pa)?;
+        if !(self.poisson_ratio > -1.0 && self.poisson_ratio < 0.5) {
+            return Err(CaseError::range("bearing.poisson_ratio", self.poisson_ratio, "must lie in (-1, 0.5)"));
+        }
+        positive("bearing.density_kg_m3", self.density_kg_m3)?;
+        non_negative("bearing.ball_race_damping_ns_m", self.ball_race_damping_ns_m)?;
+        Ok(())
+    }
+}
+
+impl Case {
+    pub fn validate(&self) -> Result<(), CaseError> {
+        let b = &self.bearing;
+        b.validate()?;
+        let d = b.ball_diameter_m;
+        let c = &self.cage;
+        positive("cage.pocket_clearance_m", c.pocket_clearance_m)?;
+        let chord = b.pitch_diameter_m * (std::f64::consts::PI / b.balls as f64).sin();
+        if d + 2.0 * c.pocket_clearance_m >= chord {
+            return Err(CaseError::range(
+                "cage.pocket_clearance_m",
+                c.pocket_clearance_m,
+                format!("pockets overlap: need D + 2·clearance < d_m·sin(π/z) = {chord:.6} m"),
+            ));
+        }
+        positive("cage.guide_clearance_m", c.guide_clearance_m)?;
+        within("cage.guide_clearance_m", c.guide_clearance_m, 0.0, 0.25 * d, "at most D/4")?;
+        positive("cage.density_kg_m3", c.density_kg_m3)?;
+        positive("cage.youngs_modulus_pa", c.youngs_modulus_pa)?;
+        if !(c.poisson_ratio > -1.0 && c.poisson_ratio < 0.5) {
+            return Err(CaseError::range("cage.poisson_ratio", c.poisson_ratio, "must lie in (-1, 0.5)"));
+        }
+        let (ri, ro, w) = self.cage_ring();
+        if !(ri > 0.0 && ro > ri && ri < 0.5 * b.pitch_diameter_m && ro > 0.5 * b.pitch_diameter_m) {
+            return Err(CaseError::range(
+                "cage.inner_radius_m",
+                ri,
+                format!("need 0 < cage.inner_radius_m < d_m/2 < cage.outer_radius_m (outer = {ro})"),
+            ));
+        }
+        positive("cage.width_m", w)?;
+        if let Some(m) = c.mass_kg {
+            positive("cage.mass_kg", m)?;
+        }
+        if let Some(j) = c.polar_inertia_kg_m2 {
+            positive("cage.polar_inertia_kg_m2", j)?;
+        }
+        within("cage.pocket_friction", c.pocket_friction, 0.0, 1.0, "Coulomb coefficient")?;
+        within("cage.land_friction", c.land_friction, 0.0, 1.0, "Coulomb coefficient")?;
+        if let Some(l) = c.land_width_m {
+            positive("cage.land_width_m", l)?;
+        }
+        non_negative("cage.pocket_damping_ns_m", c.pocket_damping_ns_m)?;
+        non_negative("cage.land_damping_ns_m", c.land_damping_ns_m)?;
+        positive("cage.friction_regularization_m_s", c.friction_regularization_m_s)?;
+
+        positive("housing.mass_kg", self.housing.mass_kg)?;
+        positive("housing.stiffness_n_m", self.housing.stiffness_n_m)?;
+        non_negative("housing.damping_ns_m", self.housing.damping_ns_m)?;
+        positive("inner_race.mass_kg", self.inner_race.mass_kg)?;
+
+        let o = &self.operating;
+        within("operating.shaft_rpm", o.shaft_rpm, 1e-9, 200_000.0, "shaft speed in r/min, > 0")?;
+        if !(o.shaft_rpm > 0.0) {
+            return Err(CaseError::range("operating.shaft_rpm", o.shaft_rpm, "must be > 0"));
+        }
+        non_negative("operating.axial_load_n", o.axial_load_n)?;
+        non_negative("operating.radial_load_n", o.radial_load_n)?;
+        if o.axial_load_n == 0.0 && o.radial_load_n == 0.0 {
+            return Err(CaseError::range(
+                "operating.axial_load_n",
+                0,
+                "an unloaded bearing has no equilibrium: give axial_load_n > 0 or radial_load_n > 0",
+            ));
+        }
+        if b.contact_angle_deg == 0.0 && b.radial_clearance_m == 0.0 && o.radial_load_n == 0.0 {
+            // Pure axial load on a zero-angle, zero-clearance bearing works, but only
+            // through the contact angle that the load itself opens.
+        }
+        if !o.radial_load_azimuth_deg.is_finite() {
+            return Err(CaseError::range("operating.radial_load_azimuth_deg", o.radial_load_azimuth_deg, "must be finite"));
+        }
+
+        let t = &self.traction;
+        within("traction.mu_inf", t.mu_inf, 1e-6, 1.0, "traction coefficient, > 0")?;
+        positive("traction.u_m_m_s", t.u_m_m_s)?;
+        if t.model == TractionModel::Gupta {
+            within("traction.mu_0", t.mu_0, 0.0, 1.0, "traction at zero slip")?;
+            if !(t.mu_max > t.mu_inf && t.mu_max > t.mu_0 && t.mu_max <= 1.0) {
+                return Err(CaseError::range(
+                    "traction.mu_max",
+                    t.mu_max,
+                    format!("the Gupta curve peaks at u_m: need max(mu_0, mu_inf) = {} < mu_max ≤ 1", t.mu_0.max(t.mu_inf)),
+                ));
+            }
+        }
+        if !(1..=64).contains(&t.strips) {
+            return Err(CaseError::range("traction.strips", t.strips, "must be an integer in [1, 64]"));
+        }
+
+        for (i, df) in self.defect.iter().enumerate() {
+            let key = |k: &str| if self.defect.len() == 1 { format!("defect.{k}") } else { format!("defect[{i}].{k}") };
+            if df.race == DefectRace::None {
+                continue;
+            }
+            positive(&key("width_m"), df.width_m)?;
+            positive(&key("depth_m"), df.depth_m)?;
+            if df.depth_m >= 0.5 * d {
+                return Err(CaseError::range(&key("depth_m"), df.depth_m, format!("must be < D/2 = {}", 0.5 * d)));
+            }
+            let spacing = std::f64::consts::PI * b.pitch_diameter_m / b.balls as f64;
+            let limit = if df.race == DefectRace::Ball { std::f64::consts::PI * d / 2.0 } else { spacing };
+            if df.width_m >= limit {
+                return Err(CaseError::range(
+                    &key("width_m"),
+                    df.width_m,
+                    if df.race == DefectRace::Ball {
+                        format!("must be < π D / 2 = {limit:.6} m (a quarter of the ball's circumference)")
+                    } else {
+                        format!("must be < the ball spacing π d_m / z = {limit:.6} m")
+                    },
+                ));
+            }
+            if !df.angle_deg.is_finite() {
+                return Err(CaseError::range(&key("angle_deg"), df.angle_deg, "must be a finite angle in degrees"));
+            }
+            if df.race == DefectRace::Ball && !(1..=b.balls).contains(&df.ball) {
+                return Err(CaseError::range(&key("ball"), df.ball, format!("must be a ball number in [1, {}]", b.balls)));
+            }
+        }
+
+        let s = &self.simulation;
+        within("simulation.step_s", s.step_s, 1e-9, 1e-4, "time step in seconds")?;
+        positive("simulation.duration_s", s.duration_s)?;
+        non_negative("simulation.settle_s", s.settle_s)?;
+        let total_steps = (s.duration_s + s.settle_s) / s.step_s;
+        if total_steps > 1e11 {
+            return Err(CaseError::range("simulation.duration_s", s.duration_s, "too many steps (> 1e11)"));
+        }
+        positive("simulation.output_rate_hz", s.output_rate_hz)?;
+        let ratio = 1.0 / (s.output_rate_hz * s.step_s);
+        if ratio < 1.0 - 1e-9 || (ratio - ratio.round()).abs() > 1e-6 * ratio {
+            return Err(CaseError::range(
+                "simulation.output_rate_hz",
+                s.output_rate_hz,
+                format!("1/(output_rate_hz · step_s) = {ratio} must be a whole number ≥ 1"),
+            ));
+        }
+        if s.duration_s * s.output_rate_hz < 2.0 {
+            return Err(CaseError::range("simulation.duration_s", s.duration_s, "must hold at least two output samples"));
+        }
+        if s.integrator == Integrator::Rkf45 {
+            within("simulation.rtol", s.rtol, 1e-14, 1e-2, "relative tolerance")?;
+            positive("simulation.atol", s.atol)?;
+        }
+        Ok(())
+    }
+
+    /// Cage ring (inner radius, outer radius, width), defaults filled in.
+    pub fn cage_ring(&self) -> (f64, f64, f64) {
+        let d = self.bearing.ball_diameter_m;
+        let rp = 0.5 * self.bearing.pitch_diameter_m;
+        (
+            self.cage.inner_radius_m.unwrap_or(rp - 0.35 * d),
+            self.cage.outer_radius_m.unwrap_or(rp + 0.35 * d),
+            self.cage.width_m.unwrap_or(d),
+        )
+    }
+
+    /// The defects that are present (race ≠ none).
+    pub fn active_defects(&self) -> impl Iterator<Item = &DefectConfig> {
+        self.defect.iter().filter(|d| d.race != DefectRace::None)
+    }
+
+    pub fn to_table(&self) -> toml::Table {
+        toml::Table::try_from(self).expect("a case always serialises")
+    }
+
+    pub fn to_toml_string(&self) -> String {
+        toml::to_string_pretty(self).expect("a case always serialises")
+    }
+
+    pub fn shaft_rad_s(&self) -> f64 {
+        self.operating.shaft_rpm * std::f64::consts::PI / 30.0
+    }
+
+    pub fn shaft_hz(&self) -> f64 {
+        self.operating.shaft_rpm / 60.0
+    }
+
+    /// Steps between output samples.
+    pub fn decimation(&self) -> usize {
+        (1.0 / (self.simulation.output_rate_hz * self.simulation.step_s)).round() as usize
+    }
+}

@@ -1,0 +1,24 @@
+//! ballpass: dynamic simulation of the ball passing frequencies of rolling
+//! ball bearings with localized defects (Niu et al., J. Sound Vib. 2015),
+//! with a CPU f64 reference and a GPU f32 ensemble of the same model.
+//!
+//! The folders follow the design:
+//! - [`bearing`]: geometry, kinematic frequencies, Hertz contact;
+//! - [`config`]: the case TOML schema, presets, validation;
+//! - [`model`]: equations of motion (contacts, traction, cage, defects);
+//! - [`quasistatic`]: the Jones–Harris equilibrium that starts a run;
+//! - [`integrate`]: fixed-step RK4 and adaptive RKF45;
+//! - [`sim`]: running a case and deriving BPFs from it;
+//! - [`signal`]: envelope analysis of vibration signals;
+//! - [`io`]: .npy, plots and other files;
+//! - [`cli`]: the `ballpass` command.
+
+pub mod bearing;
+pub mod cli;
+pub mod config;
+pub mod integrate;
+pub mod io;
+pub mod model;
+pub mod quasistatic;
+pub mod signal;
+pub mod sim;

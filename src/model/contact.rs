@@ -1,0 +1,167 @@
+//! Ball/raceway contact (MODEL.md §3–4, Eqs. 3–10): Hertz normal force with
+//! damping along the groove-centre line, and traction integrated over strips
+//! along the major axis of the contact ellipse.
+
+use super::params::{Params, RaceParams};
+use super::real::{Real, Vec3};
+
+/// A ball's motion in its own azimuth frame (components x, θ, r).
+#[derive(Clone, Copy, Debug)]
+pub struct BallMotion<T> {
+    pub x: T,
+    /// r − d_m/2.
+    pub dr: T,
+    /// Inertial velocity of the centre: (ẋ, r θ̇, ṙ).
+    pub velocity: Vec3<T>,
+    /// Inertial angular velocity.
+    pub omega: Vec3<T>,
+}
+
+/// A raceway's rigid motion seen from one ball's azimuth frame.
+#[derive(Clone, Copy, Debug)]
+pub struct RaceMotion<T> {
+    /// Displacement of the race centre.
+    pub displacement: Vec3<T>,
+    pub velocity: Vec3<T>,
+    /// Spin about the bearing axis, positive in the direction of increasing θ.
+    pub spin: T,
+}
+
+/// Where the ball touches the groove, before any force.
+#[derive(Clone, Copy, Debug)]
+pub struct ContactGeometry<T> {
+    /// From the groove centre to the ball centre (r_bc, Eq. 3).
+    pub r_bc: Vec3<T>,
+    pub distance: T,
+    /// δ = |r_bc| − (f − ½)D; positive means contact.
+    pub deflection: T,
+    /// Unit normal ê = r_bc/|r_bc| (the force on the ball acts along −ê).
+    pub normal: Vec3<T>,
+    /// In-plane unit vector ⟂ ê across the groove (the ellipse's major axis).
+    pub across: Vec3<T>,
+    /// α = atan(r_bc,axial / r_bc,radial) (Eq. 5).
+    pub angle: T,
+    /// Ball centre relative to the race centre.
+    pub centre_offset: Vec3<T>,
+}
+
+/// Geometry of Eqs. 3–6, exact for the torus groove, in deviation form.
+#[inline(always)]
+pub fn geometry<T: Real>(p: &Params<T>, race: &RaceParams<T>, ball: &BallMotion<T>, rm: &RaceMotion<T>) -> ContactGeometry<T> {
+    let u = rm.displacement;
+    // Ball centre relative to the race axis: radial A, tangential −u_θ.
+    let a = p.pitch_radius + ball.dr - u.z;
+    let ut = u.y;
+    let rho = (a * a + ut * ut).sqrt();
+    // ρ − R_g without forming either: (A − R_g) + (ρ − A).
+    let radial = (ball.dr - u.z - race.groove_offset_r) + ut * ut / (rho + a);
+    let axial = ball.x - u.x - race.groove_offset_x;
+    let n_rho = Vec3::new(T::zero(), -ut / rho, a / rho);
+    let r_bc = Vec3::new(axial, T::zero(), T::zero()) + n_rho * radial;
+    let distance = (axial * axial + radial * radial).sqrt();
+    let ex = axial / distance;
+    let er = radial / distance;
+    let normal = r_bc / distance;
+    let across = Vec3::new(-er, T::zero(), T::zero()) + n_rho * ex;
+    ContactGeometry {
+        r_bc,
+        distance,
+        deflection: distance - race.free_distance,
+        normal,
+        across,
+        angle: (axial / radial).atan(),
+        centre_offset: Vec3::new(ball.x - u.x, -ut, a),
+    }
+}
+
+/// Forces of one contact on the ball, in its azimuth frame.
+#[derive(Clone, Copy, Debug)]
+pub struct ContactForce<T> {
+    pub force: Vec3<T>,
+    pub moment: Vec3<T>,
+    /// Total normal load Q (elastic + damping, clipped at zero).
+    pub load: T,
+    pub angle: T,
+    pub deflection: T,
+}
+
+impl<T: Real> ContactForce<T> {
+    pub fn none(angle: T, deflection: T) -> Self {
+        Self { force: Vec3::zeros(), moment: Vec3::zeros(), load: T::zero(), angle, deflection }
+    }
+}
+
+/// Normal force along −ê given the deflection (possibly reduced by a
+/// defect), then traction strip by strip.
+#[inline(always)]
+pub fn force<T: Real>(
+    p: &Params<T>,
+    race: &RaceParams<T>,
+    ball: &BallMotion<T>,
+    rm: &RaceMotion<T>,
+    g: &ContactGeometry<T>,
+    deflection: T,
+    normal: Vec3<T>,
+) -> ContactForce<T> {
+    if deflection <= T::zero() {
+        return ContactForce::none(g.angle, deflection);
+    }
+    // δ̇ = ê·(v_ball − v_race): the groove-centre circle is axisymmetric, so
+    // the race's spin does not change the distance.
+    let rate = normal.dot(&(ball.velocity - rm.velocity));
+    let sqrt_d = deflection.sqrt();
+    let load = (race.stiffness * deflection * sqrt_d + race.damping * rate).max(T::zero());
+    let mut f = normal * (-load);
+    let mut m = Vec3::zeros();
+    if load > T::zero() {
+        let (tf, tm) = traction(p, race, ball, rm, g, load, race.axis_coefficient * sqrt_d);
+        f += tf;
+        m += tm;
+    }
+    ContactForce { force: f, moment: m, load, angle: g.angle, deflection }
+}
+
+/// Traction over strips whose centres follow the groove across the contact
+/// (MODEL.md §4): slip u = v_race(p) − v_ball(p) in the tangent plane at each
+/// strip, force μ(|u|) dQ û on the ball, moment (p − c) × force.
+#[inline(always)]
+pub fn traction<T: Real>(
+    p: &Params<T>,
+    race: &RaceParams<T>,
+    ball: &BallMotion<T>,
+    rm: &RaceMotion<T>,
+    g: &ContactGeometry<T>,
+    load: T,
+    semi_major: T,
+) -> (Vec3<T>, Vec3<T>) {
+    let fd = race.groove_radius;
+    // Relative velocity at a point d from the ball centre: u0 + w × d.
+    let c = g.centre_offset;
+    // (−Ω e_x) × (a e_x + t e_θ + r e_r) = Ω (r e_θ − t e_r)
+    let race_at_ball = rm.velocity + Vec3::new(T::zero(), rm.spin * c.z, -rm.spin * c.y);
+    let u0 = race_at_ball - ball.velocity;
+    let w = Vec3::new(-rm.spin, T::zero(), T::zero()) - ball.omega;
+    let groove = -g.r_bc;
+    // Strip angles ψ_k = a σ_k / (fD), stepped by rotation.
+    let n = p.strip_position.len();
+    let dpsi = if n > 1 { semi_major * (p.strip_position[1] - p.strip_position[0]) / fd } else { T::zero() };
+    let (s0, c0) = (semi_major * p.strip_position[0] / fd).sin_cos();
+    let (sd, cd) = dpsi.sin_cos();
+    let (mut sk, mut ck) = (s0, c0);
+    let mut force = Vec3::zeros();
+    let mut moment = Vec3::zeros();
+    for k in 0..n {
+        let m = g.normal * ck + g.across * sk;
+        let d = groove + m * fd;
+        let u = u0 + w.cross(&d);
+        let ut = u - m * u.dot(&m);
+        let speed = ut.norm();
+        let fk = ut * (p.traction.mu_over_u(speed) * load * p.strip_weight[k]);
+        force += fk;
+        moment += d.cross(&fk);
+        let sn = sk * cd + ck * sd;
+        ck = ck * cd - sk * sd;
+        sk = sn;
+    }
+    (force, moment)
+}

@@ -1,0 +1,15 @@
+//! The dynamic bearing model: contacts, traction, cage and (later) defects,
+//! written once, generic over the scalar.
+
+pub mod cage;
+pub mod contact;
+pub mod dynamics;
+pub mod params;
+pub mod real;
+pub mod state;
+pub mod traction;
+
+pub use dynamics::{Model, Probe};
+pub use params::Params;
+pub use real::Real;
+pub use state::Layout;

@@ -1,0 +1,249 @@
+//! Every constant the equations of motion need, derived once per case from
+//! the TOML (SI units), in the scalar of the integrator.
+
+use super::real::Real;
+use super::traction::Traction;
+use crate::bearing::hertz::{effective_modulus, Curvature, HertzContact};
+use crate::bearing::Geometry;
+use crate::config::{Case, CaseError, Guidance};
+
+/// One raceway's contact constants, in deviation form: positions of the
+/// groove-centre circle relative to the pitch circle, never absolute radii.
+#[derive(Clone, Copy, Debug)]
+pub struct RaceParams<T> {
+    /// Radius of the groove-centre circle minus the pitch radius d_m/2.
+    pub groove_offset_r: T,
+    /// Axial offset of the groove-centre circle from the balls' nominal plane.
+    pub groove_offset_x: T,
+    /// f·D.
+    pub groove_radius: T,
+    /// (f − ½)·D: distance ball centre–groove centre at first touch.
+    pub free_distance: T,
+    /// K in Q = K δ^1.5.
+    pub stiffness: T,
+    /// a = axis_coefficient · √δ (major semi-axis of the ellipse).
+    pub axis_coefficient: T,
+    pub damping: T,
+}
+
+#[derive(Clone, Copy, Debug)]
+pub struct CageParams<T> {
+    pub mass: T,
+    pub polar_inertia: T,
+    pub pocket_clearance: T,
+    pub pocket_stiffness: T,
+    pub pocket_damping: T,
+    pub pocket_friction: T,
+    pub guide_clearance: T,
+    /// Q = land_coefficient · δ^(10/9) (Palmgren's line contact in SI).
+    pub land_coefficient: T,
+    pub land_damping: T,
+    pub land_friction: T,
+    /// Radius at which the cage touches its land.
+    pub land_contact_radius: T,
+    pub guidance: Guidance,
+    pub friction_speed: T,
+}
+
+#[derive(Clone, Debug)]
+pub struct Params<T> {
+    pub balls: usize,
+    pub pitch_radius: T,
+    pub ball_radius: T,
+    pub ball_mass: T,
+    pub ball_inertia: T,
+    pub inner: RaceParams<T>,
+    pub outer: RaceParams<T>,
+    /// Strip centres along the major axis (fractions of a) and load shares.
+    pub strip_position: Vec<T>,
+    pub strip_weight: Vec<T>,
+    pub traction: Traction<T>,
+    pub cage: CageParams<T>,
+    pub inner_race_mass: T,
+    pub housing_mass: T,
+    pub housing_stiffness: T,
+    pub housing_damping: T,
+    /// Ω_i, rad/s, in the direction of increasing θ.
+    pub shaft_speed: T,
+    /// Applied loads on the inner race, inertial components.
+    pub load_x: T,
+    pub load_y: T,
+    pub load_z: T,
+    /// Angular pitch 2π/z.
+    pub pitch_angle: T,
+    /// α0, rad.
+    pub free_contact_angle: T,
+}
+
+/// Hertz constants of both raceways at the free contact angle.
+pub fn race_hertz(g: &Geometry) -> (HertzContact, HertzContact) {
+    let e = effective_modulus(g.youngs_modulus, g.poisson_ratio, g.youngs_modulus, g.poisson_ratio);
+    let gamma = g.gamma(g.contact_angle);
+    let ci = Curvature::ball_race(g.ball_diameter, gamma, g.inner_groove_curvature, true);
+    let co = Curvature::ball_race(g.ball_diameter, gamma, g.outer_groove_curvature, false);
+    (HertzContact::hamrock_brewe(ci, e), HertzContact::hamrock_brewe(co, e))
+}
+
+impl Params<f64> {
+    pub fn from_case(case: &Case) -> Result<Self, CaseError> {
+        case.validate()?;
+        let g = Geometry::from_config(&case.bearing)?;
+        let d = g.ball_diameter;
+        let (ca, sa) = (g.contact_angle.cos(), g.contact_angle.sin());
+        let (hi, ho) = race_hertz(&g);
+        let damping = case.bearing.ball_race_damping_ns_m;
+        let race = |f: f64, h: &HertzContact, inner: bool| {
+            let k = h.stiffness();
+            let (off_r, off_x) = if inner {
+                ((f - 0.5) * d * ca, (f - 0.5) * d * sa)
+            } else {
+                (-(f - 0.5) * d * ca + 0.5 * g.radial_clearance, -(f - 0.5) * d * sa)
+            };
+            RaceParams {
+                groove_offset_r: off_r,
+                groove_offset_x: off_x,
+                groove_radius: f * d,
+                free_distance: (f - 0.5) * d,
+                stiffness: k,
+                // a = c_a Q^⅓ = c_a K^⅓ δ^½
+                axis_coefficient: h.major_axis_coefficient() * k.cbrt(),
+                damping,
+            }
+        };
+        let inner = race(g.inner_groove_curvature, &hi, true);
+        let outer = race(g.outer_groove_curvature, &ho, false);
+
+        let n = case.traction.strips as usize;
+        let (strip_position, strip_weight) = strips(n);
+
+        let c = &case.cage;
+        let (ri, ro, width) = case.cage_ring();
+        let pocket_radius = 0.5 * d + c.pocket_clearance_m;
+        let hole_half = 0.5 * width;
+        // Pocket holes: cylinders of the pocket radius through the ring's
+        // radial thickness, clipped to the ring's width.
+        let hole_area = if pocket_radius <= hole_half {
+            std::f64::consts::PI * pocket_radius * pocket_radius
+        } else {
+            let h = hole_half;
+            2.0 * (h * (pocket_radius * pocket_radius - h * h).sqrt()
+                + pocket_radius * pocket_radius * (h / pocket_radius).asin())
+        };
+        let volume = std::f64::consts::PI * (ro * ro - ri * ri) * width - g.balls as f64 * hole_area * (ro - ri);
+        let mass = c.mass_kg.unwrap_or(c.density_kg_m3 * volume.max(1e-3 * std::f64::consts::PI * (ro * ro - ri * ri) * width));
+        let polar_inertia = c.polar_inertia_kg_m2.unwrap_or(0.5 * mass * (ri * ri + ro * ro));
+        let e_pocket = effective_modulus(g.youngs_modulus, g.poisson_ratio, c.youngs_modulus_pa, c.poisson_ratio);
+        let pocket = HertzContact::hamrock_brewe(Curvature::ball_in_cylinder(d, pocket_radius), e_pocket);
+        let land_width_mm = c.land_width_m.unwrap_or(0.3 * d) * 1e3;
+        // Palmgren: δ[mm] = 3.84e-5 Q^0.9 / l^0.8  ⇒  Q = (δ[mm] l^0.8 / 3.84e-5)^(1/0.9)
+        let land_coefficient = (1e3 * land_width_mm.powf(0.8) / 3.84e-5).powf(1.0 / 0.9);
+        let cage = CageParams {
+            mass,
+            polar_inertia,
+            pocket_clearance: c.pocket_clearance_m,
+            pocket_stiffness: pocket.stiffness(),
+            pocket_damping: c.pocket_damping_ns_m,
+            pocket_friction: c.pocket_friction,
+            guide_clearance: c.guide_clearance_m,
+            land_coefficient,
+            land_damping: c.land_damping_ns_m,
+            land_friction: c.land_friction,
+            land_contact_radius: match c.guidance {
+                Guidance::Outer => ro,
+                Guidance::Inner => ri,
+            },
+            guidance: c.guidance,
+            friction_speed: c.friction_regularization_m_s,
+        };
+        let o = &case.operating;
+        let az = o.radial_load_azimuth_deg.to_radians();
+        Ok(Params {
+            balls: g.balls,
+            pitch_radius: 0.5 * g.pitch_diameter,
+            ball_radius: 0.5 * d,
+            ball_mass: g.ball_mass(),
+            ball_inertia: g.ball_inertia(),
+            inner,
+            outer,
+            strip_position,
+            strip_weight,
+            traction: Traction::from_config(&case.traction),
+            cage,
+            inner_race_mass: case.inner_race.mass_kg,
+            housing_mass: case.housing.mass_kg,
+            housing_stiffness: case.housing.stiffness_n_m,
+            housing_damping: case.housing.damping_ns_m,
+            shaft_speed: case.shaft_rad_s(),
+            load_x: o.axial_load_n,
+            load_y: o.radial_load_n * az.sin(),
+            load_z: o.radial_load_n * az.cos(),
+            pitch_angle: g.ball_pitch_angle(),
+            free_contact_angle: g.contact_angle,
+        })
+    }
+
+    /// The same constants in another precision.
+    pub fn cast<T: Real>(&self) -> Params<T> {
+        let r = |p: &RaceParams<f64>| RaceParams {
+            groove_offset_r: T::c(p.groove_offset_r),
+            groove_offset_x: T::c(p.groove_offset_x),
+            groove_radius: T::c(p.groove_radius),
+            free_distance: T::c(p.free_distance),
+            stiffness: T::c(p.stiffness),
+            axis_coefficient: T::c(p.axis_coefficient),
+            damping: T::c(p.damping),
+        };
+        let c = &self.cage;
+        Params {
+            balls: self.balls,
+            pitch_radius: T::c(self.pitch_radius),
+            ball_radius: T::c(self.ball_radius),
+            ball_mass: T::c(self.ball_mass),
+            ball_inertia: T::c(self.ball_inertia),
+            inner: r(&self.inner),
+            outer: r(&self.outer),
+            strip_position: self.strip_position.iter().map(|&x| T::c(x)).collect(),
+            strip_weight: self.strip_weight.iter().map(|&x| T::c(x)).collect(),
+            traction: self.traction.cast(),
+            cage: CageParams {
+                mass: T::c(c.mass),
+                polar_inertia: T::c(c.polar_inertia),
+                pocket_clearance: T::c(c.pocket_clearance),
+                pocket_stiffness: T::c(c.pocket_stiffness),
+                pocket_damping: T::c(c.pocket_damping),
+                pocket_friction: T::c(c.pocket_friction),
+                guide_clearance: T::c(c.guide_clearance),
+                land_coefficient: T::c(c.land_coefficient),
+                land_damping: T::c(c.land_damping),
+                land_friction: T::c(c.land_friction),
+                land_contact_radius: T::c(c.land_contact_radius),
+                guidance: c.guidance,
+                friction_speed: T::c(c.friction_speed),
+            },
+            inner_race_mass: T::c(self.inner_race_mass),
+            housing_mass: T::c(self.housing_mass),
+            housing_stiffness: T::c(self.housing_stiffness),
+            housing_damping: T::c(self.housing_damping),
+            shaft_speed: T::c(self.shaft_speed),
+            load_x: T::c(self.load_x),
+            load_y: T::c(self.load_y),
+            load_z: T::c(self.load_z),
+            pitch_angle: T::c(self.pitch_angle),
+            free_contact_angle: T::c(self.free_contact_angle),
+        }
+    }
+}
+
+/// N equal strips across [−a, a]: centres as fractions of a, and each strip's
+/// share of the load, ∫(1 − s²) ds over the strip, normalised to sum to one.
+pub fn strips(n: usize) -> (Vec<f64>, Vec<f64>) {
+    let w = 2.0 / n as f64;
+    let prim = |s: f64| s - s * s * s / 3.0;
+    let pos: Vec<f64> = (0..n).map(|k| -1.0 + (k as f64 + 0.5) * w).collect();
+    let raw: Vec<f64> = (0..n).map(|k| {
+        let lo = -1.0 + k as f64 * w;
+        prim(lo + w) - prim(lo)
+    }).collect();
+    let total: f64 = raw.iter().sum();
+    (pos, raw.iter().map(|x| x / total).collect())
+}

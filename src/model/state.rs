@@ -1,0 +1,88 @@
+//! Layout of the flat state vector of one bearing.
+//!
+//! Positions that must be resolved to nanometres are deviations from their
+//! nominal values (MODEL.md §2): a ball's radial position is r − d_m/2, race
+//! and housing positions are displacements. Local vectors of a ball are in
+//! its azimuth frame with components ordered (x, θ, r), a right-handed basis
+//! (e_x × e_θ = e_r); θ is measured from +z towards +y.
+
+/// Per ball: x, r − d_m/2, θ, ẋ, ṙ, θ̇, ω_x, ω_θ, ω_r.
+pub const BALL_STRIDE: usize = 9;
+pub mod ball {
+    pub const X: usize = 0;
+    pub const DR: usize = 1;
+    pub const THETA: usize = 2;
+    pub const VX: usize = 3;
+    pub const VR: usize = 4;
+    pub const THETA_DOT: usize = 5;
+    pub const WX: usize = 6;
+    pub const WT: usize = 7;
+    pub const WR: usize = 8;
+}
+/// Cage: φ, y, z, φ̇, ẏ, ż.
+pub const CAGE_LEN: usize = 6;
+/// Inner race: x, y, z, ẋ, ẏ, ż (spin prescribed, tilt locked).
+pub const INNER_LEN: usize = 6;
+/// Housing (with the outer race): y, z, ẏ, ż.
+pub const HOUSING_LEN: usize = 4;
+
+/// Offsets of the bodies after the balls.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Layout {
+    pub balls: usize,
+    /// Balls whose orientation is tracked (those carrying a defect), each a
+    /// unit quaternion stored after the housing.
+    pub oriented: usize,
+}
+
+impl Layout {
+    pub fn new(balls: usize, oriented: usize) -> Self {
+        Self { balls, oriented }
+    }
+    #[inline(always)]
+    pub fn ball(&self, j: usize) -> usize {
+        j * BALL_STRIDE
+    }
+    #[inline(always)]
+    pub fn cage(&self) -> usize {
+        self.balls * BALL_STRIDE
+    }
+    #[inline(always)]
+    pub fn inner(&self) -> usize {
+        self.cage() + CAGE_LEN
+    }
+    #[inline(always)]
+    pub fn housing(&self) -> usize {
+        self.inner() + INNER_LEN
+    }
+    #[inline(always)]
+    pub fn orientation(&self, k: usize) -> usize {
+        self.housing() + HOUSING_LEN + 4 * k
+    }
+    pub fn len(&self) -> usize {
+        self.housing() + HOUSING_LEN + 4 * self.oriented
+    }
+    pub fn is_empty(&self) -> bool {
+        false
+    }
+
+    /// Name of a state variable, for divergence reports.
+    pub fn describe(&self, i: usize) -> String {
+        const BALL: [&str; 9] = ["x", "r - dm/2", "theta", "x_dot", "r_dot", "theta_dot", "omega_x", "omega_theta", "omega_r"];
+        const CAGE: [&str; 6] = ["phi", "y", "z", "phi_dot", "y_dot", "z_dot"];
+        const INNER: [&str; 6] = ["x", "y", "z", "x_dot", "y_dot", "z_dot"];
+        const HOUSING: [&str; 4] = ["y", "z", "y_dot", "z_dot"];
+        if i < self.cage() {
+            format!("ball {} {}", i / BALL_STRIDE + 1, BALL[i % BALL_STRIDE])
+        } else if i < self.inner() {
+            format!("cage {}", CAGE[i - self.cage()])
+        } else if i < self.housing() {
+            format!("inner race {}", INNER[i - self.inner()])
+        } else if i < self.housing() + HOUSING_LEN {
+            format!("housing {}", HOUSING[i - self.housing()])
+        } else {
+            let k = i - self.housing() - HOUSING_LEN;
+            format!("orientation {} q{}", k / 4, k % 4)
+        }
+    }
+}
