@@ -1,0 +1,205 @@
+//! Running one case on the CPU reference: quasi-static start, settling,
+//! recording, and the derived quantities of MODEL.md §7.
+
+mod check;
+mod summary;
+
+pub use check::{check_state, Divergence};
+pub use summary::Summary;
+
+use std::time::Instant;
+
+use thiserror::Error;
+
+use crate::config::{Case, CaseError, Integrator};
+use crate::integrate::{Rk4, Rkf45, StepReport};
+use crate::model::state::ball;
+use crate::model::{Model, Params, Probe};
+use crate::quasistatic::{self, QuasiStaticError, Solution};
+use crate::signal::decimate::Decimator;
+
+#[derive(Debug, Error)]
+pub enum SimError {
+    #[error(transparent)]
+    Case(#[from] CaseError),
+    #[error(transparent)]
+    QuasiStatic(#[from] QuasiStaticError),
+    #[error("{0}")]
+    Diverged(Divergence),
+    #[error("RKF45 step fell below {h_min:.3e} s at t = {time_s:.6e} s: the problem is too stiff for simulation.rtol = {rtol:e}")]
+    StepTooSmall { time_s: f64, h_min: f64, rtol: f64 },
+}
+
+/// Time series at the output rate over the recorded window.
+#[derive(Clone, Debug, Default)]
+pub struct Series {
+    pub time_s: Vec<f64>,
+    /// Housing acceleration, low-passed and decimated from every step.
+    pub housing_acceleration_y: Vec<f64>,
+    pub housing_acceleration_z: Vec<f64>,
+    /// Point samples at the output instants.
+    pub cage_speed: Vec<f64>,
+    pub ball_orbit_speed: Vec<f64>,
+    pub inner_load: Vec<f64>,
+    pub outer_load: Vec<f64>,
+    pub inner_angle_deg: Vec<f64>,
+    pub outer_angle_deg: Vec<f64>,
+    pub shaft_revolutions: Vec<f64>,
+}
+
+pub struct Output {
+    pub summary: Summary,
+    pub series: Series,
+    pub quasi_static: Solution,
+}
+
+/// Progress: (steps done, steps in all).
+pub type Progress<'a> = &'a mut dyn FnMut(u64, u64);
+
+/// The CPU f64 reference run of a case.
+pub fn run(case: &Case, mut progress: Option<Progress>) -> Result<Output, SimError> {
+    case.validate()?;
+    let params = Params::from_case(case)?;
+    let model = Model::new(params.clone());
+    let qs = quasistatic::solve(
+        &params,
+        quasistatic::Options { gyroscopic: case.simulation.gyroscopic_start, ..Default::default() },
+    )?;
+    let mut y = qs.initial_state(&params, &model.layout);
+    let sim = &case.simulation;
+    let h = sim.step_s;
+    let m = case.decimation();
+    let mut decimator = Decimator::new(m);
+    let half = decimator.half_length() as u64;
+    let settle_steps = (sim.settle_s / h).round() as u64;
+    let n_out = (sim.duration_s * sim.output_rate_hz).floor() as u64;
+    let window_steps = n_out * m as u64;
+    let end_window = settle_steps + window_steps;
+    // Feed the filter from `half` steps before the first output instant
+    // (padding with the first sample if the settling time is shorter).
+    let feed_from = settle_steps.saturating_sub(half);
+    let pad = half.saturating_sub(settle_steps);
+    let total_steps = settle_steps + (n_out.saturating_sub(1)) * m as u64 + half + 1;
+
+    let n = model.layout.len();
+    let l = model.layout;
+    let mut rk4 = Rk4::new(n);
+    let mut rkf = Rkf45::new(n, sim.rtol, sim.atol, h);
+    let mut k1 = vec![0.0; n];
+    let mut probe = Probe::default();
+    let mut series = Series::default();
+    let mut theta_start = vec![0.0; params.balls];
+    let mut theta_end = vec![0.0; params.balls];
+    let (mut phi_start, mut phi_end) = (0.0, 0.0);
+    let mut acc_y = Vec::with_capacity(n_out as usize);
+    let mut acc_z = Vec::with_capacity(n_out as usize);
+    let mut dec_z = Decimator::new(m);
+    let mut angle_sum = [0.0f64; 2];
+    let mut load_sum = [0.0f64; 2];
+    let mut angle_count = 0u64;
+    let start = Instant::now();
+    let shaft = params.shaft_speed;
+
+    for step in 0..total_steps {
+        let t = step as f64 * h;
+        let in_window = step >= settle_steps && step < end_window && (step - settle_steps) % m as u64 == 0;
+        {
+            let mut sys = |tt: f64, yy: &[f64], dy: &mut [f64], first: bool| {
+                model.derivative(tt, yy, dy, if first && in_window { Some(&mut probe) } else { None });
+            };
+            if step == settle_steps {
+                for j in 0..params.balls {
+                    theta_start[j] = y[l.ball(j) + ball::THETA];
+                }
+                phi_start = y[l.cage()];
+            }
+            if step == end_window {
+                for j in 0..params.balls {
+                    theta_end[j] = y[l.ball(j) + ball::THETA];
+                }
+                phi_end = y[l.cage()];
+            }
+            match sim.integrator {
+                Integrator::Rk4 => {
+                    rk4.step(&mut sys, t, h, &mut y);
+                    k1.copy_from_slice(rk4.k1());
+                }
+                Integrator::Rkf45 => {
+                    if let StepReport::StepTooSmall { t } = rkf.advance(&mut sys, t, t + h, &mut y, &mut k1) {
+                        return Err(SimError::StepTooSmall { time_s: t, h_min: rkf.h_min, rtol: sim.rtol });
+                    }
+                }
+            }
+        }
+        if let Some(d) = check_state(&params, &l, &y, (step + 1) as f64 * h, step + 1) {
+            return Err(SimError::Diverged(d));
+        }
+        // The signal: housing acceleration at the start of this step.
+        if step >= feed_from {
+            let (ay, az) = (k1[l.housing() + 2], k1[l.housing() + 3]);
+            let reps = if step == feed_from { pad + 1 } else { 1 };
+            for _ in 0..reps {
+                if let Some(v) = decimator.push(ay) {
+                    acc_y.push(v);
+                }
+                if let Some(v) = dec_z.push(az) {
+                    acc_z.push(v);
+                }
+            }
+        }
+        if in_window {
+            let b1 = &probe.balls[0];
+            series.time_s.push(t);
+            series.shaft_revolutions.push(t * shaft / std::f64::consts::TAU);
+            // State at the start of the step: k1 was evaluated there, and the
+            // state itself has since moved on; rebuild the rates from k1.
+            series.cage_speed.push(k1[l.cage()]);
+            series.ball_orbit_speed.push(k1[l.ball(0) + ball::THETA]);
+            series.inner_load.push(b1.inner_load);
+            series.outer_load.push(b1.outer_load);
+            series.inner_angle_deg.push(b1.inner_angle.to_degrees());
+            series.outer_angle_deg.push(b1.outer_angle.to_degrees());
+            for bp in &probe.balls {
+                angle_sum[0] += bp.inner_angle;
+                angle_sum[1] += bp.outer_angle;
+                load_sum[0] += bp.inner_load;
+                load_sum[1] += bp.outer_load;
+            }
+            angle_count += probe.balls.len() as u64;
+        }
+        if let Some(p) = progress.as_deref_mut() {
+            if step % 4096 == 0 || step + 1 == total_steps {
+                p(step + 1, total_steps);
+            }
+        }
+    }
+    if end_window >= total_steps {
+        for j in 0..params.balls {
+            theta_end[j] = y[l.ball(j) + ball::THETA];
+        }
+        phi_end = y[l.cage()];
+    }
+    let wall = start.elapsed().as_secs_f64();
+    acc_y.truncate(n_out as usize);
+    acc_z.truncate(n_out as usize);
+    series.housing_acceleration_y = acc_y;
+    series.housing_acceleration_z = acc_z;
+
+    let window = window_steps as f64 * h;
+    let orbit: Vec<f64> = theta_start.iter().zip(&theta_end).map(|(a, b)| (b - a) / window).collect();
+    let cage_speed = (phi_end - phi_start) / window;
+    let stats = summary::WindowStats {
+        orbit_speeds: orbit,
+        cage_speed,
+        inner_angle: angle_sum[0] / angle_count.max(1) as f64,
+        outer_angle: angle_sum[1] / angle_count.max(1) as f64,
+        inner_load: load_sum[0] / angle_count.max(1) as f64,
+        outer_load: load_sum[1] / angle_count.max(1) as f64,
+        steps: total_steps,
+        wall_seconds: wall,
+        accepted: rkf.accepted,
+        rejected: rkf.rejected,
+    };
+    let summary = Summary::new(case, &qs, &series, &stats);
+    Ok(Output { summary, series, quasi_static: qs })
+}

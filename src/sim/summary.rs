@@ -1,0 +1,131 @@
+//! The numbers a run reports (`simulate --json`); key names are a contract.
+
+use serde::Serialize;
+
+use super::Series;
+use crate::bearing::kinematics::KinematicFrequencies;
+use crate::bearing::Geometry;
+use crate::config::{Case, Integrator};
+use crate::quasistatic::Solution;
+
+pub(crate) struct WindowStats {
+    pub orbit_speeds: Vec<f64>,
+    pub cage_speed: f64,
+    pub inner_angle: f64,
+    pub outer_angle: f64,
+    pub inner_load: f64,
+    pub outer_load: f64,
+    pub steps: u64,
+    pub wall_seconds: f64,
+    pub accepted: u64,
+    pub rejected: u64,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct Summary {
+    pub preset: String,
+    pub shaft_rpm: f64,
+    pub shaft_hz: f64,
+    pub axial_load_n: f64,
+    pub radial_load_n: f64,
+    /// Mean over balls of the mean orbit speed in the recorded window.
+    pub ball_orbit_speed_rad_s: f64,
+    /// Spread of the balls' mean orbit speeds (standard deviation).
+    pub ball_orbit_speed_spread_rad_s: f64,
+    pub cage_speed_rad_s: f64,
+    /// Standard deviation of the sampled cage speed (pocket impacts).
+    pub cage_speed_oscillation_rad_s: f64,
+    pub pure_rolling_cage_speed_rad_s: f64,
+    pub quasi_static_cage_speed_rad_s: f64,
+    /// Eq. 22: (θ̇_dy − θ̇_p)/θ̇_p × 100.
+    pub skidding_percent: f64,
+    pub contact_angle_inner_deg: f64,
+    pub contact_angle_outer_deg: f64,
+    pub contact_load_inner_n: f64,
+    pub contact_load_outer_n: f64,
+    pub bpfo_hz_dynamic: f64,
+    pub bpfi_hz_dynamic: f64,
+    pub bpfo_hz_kinematic: f64,
+    pub bpfi_hz_kinematic: f64,
+    pub ftf_hz_kinematic: f64,
+    pub bsf_hz_kinematic: f64,
+    /// Eq. 23 against the kinematic values at α0.
+    pub bpfo_relative_error_percent: f64,
+    pub bpfi_relative_error_percent: f64,
+    pub housing_acceleration_rms_m_s2: f64,
+    pub integrator: String,
+    pub backend: String,
+    pub step_s: f64,
+    pub settle_s: f64,
+    pub duration_s: f64,
+    pub steps: u64,
+    pub wall_seconds: f64,
+    /// Balls × RK4 steps per wall second.
+    pub ball_steps_per_second: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rkf45_accepted_steps: Option<u64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rkf45_rejected_steps: Option<u64>,
+}
+
+fn mean(v: &[f64]) -> f64 {
+    v.iter().sum::<f64>() / v.len().max(1) as f64
+}
+
+fn std(v: &[f64]) -> f64 {
+    let m = mean(v);
+    (v.iter().map(|x| (x - m) * (x - m)).sum::<f64>() / v.len().max(1) as f64).sqrt()
+}
+
+impl Summary {
+    pub(crate) fn new(case: &Case, qs: &Solution, series: &Series, w: &WindowStats) -> Self {
+        let g = Geometry::from_config(&case.bearing).expect("validated");
+        let kin = KinematicFrequencies::at_free_angle(&g, case.shaft_hz());
+        let z = g.balls as f64;
+        let orbit = mean(&w.orbit_speeds);
+        let pure = g.pure_rolling_cage_speed(case.shaft_rad_s());
+        let bpfo = z * orbit / std::f64::consts::TAU;
+        let bpfi = z * (case.shaft_rad_s() - orbit) / std::f64::consts::TAU;
+        let rms = (series.housing_acceleration_y.iter().chain(&series.housing_acceleration_z).map(|a| a * a).sum::<f64>()
+            / (2 * series.housing_acceleration_y.len()).max(1) as f64)
+            .sqrt();
+        let rkf = case.simulation.integrator == Integrator::Rkf45;
+        Summary {
+            preset: case.bearing.preset.clone(),
+            shaft_rpm: case.operating.shaft_rpm,
+            shaft_hz: case.shaft_hz(),
+            axial_load_n: case.operating.axial_load_n,
+            radial_load_n: case.operating.radial_load_n,
+            ball_orbit_speed_rad_s: orbit,
+            ball_orbit_speed_spread_rad_s: std(&w.orbit_speeds),
+            cage_speed_rad_s: w.cage_speed,
+            cage_speed_oscillation_rad_s: std(&series.cage_speed),
+            pure_rolling_cage_speed_rad_s: pure,
+            quasi_static_cage_speed_rad_s: qs.cage_speed_rad_s,
+            skidding_percent: (orbit - pure) / pure * 100.0,
+            contact_angle_inner_deg: w.inner_angle.to_degrees(),
+            contact_angle_outer_deg: w.outer_angle.to_degrees(),
+            contact_load_inner_n: w.inner_load,
+            contact_load_outer_n: w.outer_load,
+            bpfo_hz_dynamic: bpfo,
+            bpfi_hz_dynamic: bpfi,
+            bpfo_hz_kinematic: kin.bpfo_hz,
+            bpfi_hz_kinematic: kin.bpfi_hz,
+            ftf_hz_kinematic: kin.ftf_hz,
+            bsf_hz_kinematic: kin.bsf_hz,
+            bpfo_relative_error_percent: (bpfo - kin.bpfo_hz) / kin.bpfo_hz * 100.0,
+            bpfi_relative_error_percent: (bpfi - kin.bpfi_hz) / kin.bpfi_hz * 100.0,
+            housing_acceleration_rms_m_s2: rms,
+            integrator: if rkf { "rkf45".into() } else { "rk4".into() },
+            backend: "cpu-f64".into(),
+            step_s: case.simulation.step_s,
+            settle_s: case.simulation.settle_s,
+            duration_s: case.simulation.duration_s,
+            steps: w.steps,
+            wall_seconds: w.wall_seconds,
+            ball_steps_per_second: w.steps as f64 * z / w.wall_seconds.max(1e-12),
+            rkf45_accepted_steps: rkf.then_some(w.accepted),
+            rkf45_rejected_steps: rkf.then_some(w.rejected),
+        }
+    }
+}
