@@ -1,0 +1,70 @@
+//! The `ballpass` command line.
+
+mod case_args;
+mod envelope;
+mod kinematics;
+mod quasistatic;
+mod simulate;
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+pub use case_args::CaseArgs;
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "ballpass",
+    version,
+    about = "Dynamic ball passing frequencies of rolling ball bearings with localized defects",
+    long_about = "ballpass simulates rolling ball bearings with a dynamic model (balls with 6 DOF, \
+slip and traction, cage, housing, finite-size defects; Niu et al., J. Sound Vib. 2015) and reports \
+the ball passing frequencies an accelerometer really sees, next to the kinematic formulas.\n\n\
+Start with:\n  ballpass simulate          # Fig. 12 case: Table-1 bearing, 15,000 r/min, 2000 N\n  \
+ballpass kinematics --bearing skf6205 --shaft-rpm 1797\n  ballpass presets           # built-in bearings\n\n\
+Cases are TOML files (see `ballpass simulate --help`); any key can be overridden with \
+--set section.key=value.",
+    after_help = "Run `ballpass <command> --help` for the options of a command."
+)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// List the built-in bearing presets.
+    Presets,
+    /// Kinematic fault frequencies (BPFO, BPFI, FTF, BSF) from geometry alone.
+    Kinematics(kinematics::Args),
+    /// Quasi-static (Jones–Harris) equilibrium: ball loads, contact angles, deflections.
+    Quasistatic(quasistatic::Args),
+    /// Simulate one case with the dynamic model and report skidding and dynamic BPFs.
+    Simulate(simulate::Args),
+    /// Envelope analysis of a vibration signal: fault frequencies and a diagnosis.
+    Envelope(envelope::Args),
+}
+
+/// Entry point of the binary.
+pub fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Presets => {
+            for (name, what) in crate::config::PRESETS {
+                println!("{name:<18} {what}");
+            }
+            Ok(())
+        }
+        Command::Kinematics(a) => kinematics::run(a),
+        Command::Quasistatic(a) => quasistatic::run(a),
+        Command::Simulate(a) => simulate::run(a),
+        Command::Envelope(a) => envelope::run(a),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::from(if e.is::<crate::config::CaseError>() { 2 } else { 1 })
+        }
+    }
+}

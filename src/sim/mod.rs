@@ -2,6 +2,7 @@
 //! recording, and the derived quantities of MODEL.md §7.
 
 mod check;
+pub mod files;
 mod summary;
 
 pub use check::{check_state, Divergence};

@@ -1,0 +1,61 @@
+use anyhow::Result;
+
+use super::CaseArgs;
+use crate::model::Params;
+use crate::quasistatic::{solve, Options};
+
+/// Jones–Harris equilibrium under the case's loads and speed.
+#[derive(clap::Args, Debug)]
+#[command(after_help = "Example: ballpass quasistatic --set operating.shaft_rpm=3000 --json")]
+pub struct Args {
+    #[command(flatten)]
+    pub case: CaseArgs,
+    /// Neglect the gyroscopic moment (as MODEL.md §10's checkpoints do).
+    #[arg(long)]
+    pub no_gyroscopic: bool,
+    /// Print the solution as JSON.
+    #[arg(long)]
+    pub json: bool,
+}
+
+pub fn run(a: Args) -> Result<()> {
+    let case = a.case.load()?;
+    let p = Params::from_case(&case)?;
+    let s = solve(&p, Options { gyroscopic: !a.no_gyroscopic, ..Default::default() })?;
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&s)?);
+        return Ok(());
+    }
+    println!(
+        "{} at {} r/min, F_a = {} N, F_r = {} N (gyroscopic moment {})",
+        case.bearing.preset,
+        case.operating.shaft_rpm,
+        case.operating.axial_load_n,
+        case.operating.radial_load_n,
+        if a.no_gyroscopic { "off" } else { "on" }
+    );
+    println!(
+        "cage speed {:.3} rad/s (pure rolling at α0: {:.3}); inner race displaced ({:.3}, {:.3}, {:.3}) µm",
+        s.cage_speed_rad_s,
+        s.pure_rolling_cage_speed_rad_s,
+        s.inner_race_displacement_m[0] * 1e6,
+        s.inner_race_displacement_m[1] * 1e6,
+        s.inner_race_displacement_m[2] * 1e6
+    );
+    println!("ball  azimuth   Q_i [N]   Q_o [N]  α_i [°]  α_o [°]  δ_i [µm]  δ_o [µm]  F_c [N]");
+    for (j, b) in s.balls.iter().enumerate() {
+        println!(
+            "{:>4} {:>8.2} {:>9.2} {:>9.2} {:>8.3} {:>8.3} {:>9.4} {:>9.4} {:>8.3}",
+            j + 1,
+            b.azimuth_deg,
+            b.inner_load_n,
+            b.outer_load_n,
+            b.inner_contact_angle_deg,
+            b.outer_contact_angle_deg,
+            b.inner_deflection_m * 1e6,
+            b.outer_deflection_m * 1e6,
+            b.centrifugal_force_n
+        );
+    }
+    Ok(())
+}

@@ -1,0 +1,74 @@
+use std::path::PathBuf;
+
+use anyhow::Result;
+use indicatif::{ProgressBar, ProgressStyle};
+
+use super::CaseArgs;
+use crate::sim;
+
+/// Simulate one case on the CPU f64 reference.
+#[derive(clap::Args, Debug)]
+#[command(after_help = "\
+A case is a TOML file with sections [bearing] [cage] [housing] [inner_race] [operating] \
+[traction] [defect] [simulation]; every key left out takes the preset's value \
+(bearing.preset, default niu2015). Examples:
+  ballpass simulate                                    # Fig. 12 case of Niu et al. (2015)
+  ballpass simulate --set operating.shaft_rpm=3000 --json
+  ballpass simulate my_case.toml --out results/        # .npy series, summary.json, speeds.png
+Simulated time is simulation.settle_s (discarded) + simulation.duration_s (recorded).")]
+pub struct Args {
+    #[command(flatten)]
+    pub case: CaseArgs,
+    /// Print the summary as one JSON object.
+    #[arg(long)]
+    pub json: bool,
+    /// Write time series (.npy), summary.json, the resolved case and plots here.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// No progress bar.
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+pub fn run(a: Args) -> Result<()> {
+    let case = a.case.load()?;
+    let bar = if a.quiet { ProgressBar::hidden() } else { ProgressBar::new(1) };
+    bar.set_style(
+        ProgressStyle::with_template("{spinner} simulating [{bar:40}] {percent:>3}% {msg} eta {eta}")
+            .expect("template")
+            .progress_chars("=> "),
+    );
+    let h = case.simulation.step_s;
+    let start = std::time::Instant::now();
+    let mut progress = |done: u64, total: u64| {
+        bar.set_length(total);
+        bar.set_position(done);
+        let rate = done as f64 * h / start.elapsed().as_secs_f64().max(1e-9);
+        bar.set_message(format!("{:.4} simulated s/s", rate));
+    };
+    let out = sim::run(&case, Some(&mut progress))?;
+    bar.finish_and_clear();
+    let s = &out.summary;
+    if let Some(dir) = &a.out {
+        let files = sim::files::write(dir, &case, &out)?;
+        if !a.json {
+            eprintln!("wrote {} files to {}", files.len(), dir.display());
+        }
+    }
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(s)?);
+        return Ok(());
+    }
+    println!(
+        "{} at {} r/min, F_a = {} N, F_r = {} N — CPU f64 {} at {:e} s steps, {:.3} s recorded after {:.3} s settling",
+        s.preset, s.shaft_rpm, s.axial_load_n, s.radial_load_n, s.integrator, s.step_s, s.duration_s, s.settle_s
+    );
+    println!("  ball orbit speed   {:>10.3} rad/s   (pure rolling {:.3}, quasi-static {:.3})", s.ball_orbit_speed_rad_s, s.pure_rolling_cage_speed_rad_s, s.quasi_static_cage_speed_rad_s);
+    println!("  cage speed         {:>10.3} rad/s", s.cage_speed_rad_s);
+    println!("  skidding           {:>+10.3} %", s.skidding_percent);
+    println!("  contact angles     {:>10.3}° inner, {:.3}° outer (α0 = {}°)", s.contact_angle_inner_deg, s.contact_angle_outer_deg, case.bearing.contact_angle_deg);
+    println!("  BPFO               {:>10.3} Hz dynamic, {:.3} Hz kinematic ({:+.3} %)", s.bpfo_hz_dynamic, s.bpfo_hz_kinematic, s.bpfo_relative_error_percent);
+    println!("  BPFI               {:>10.3} Hz dynamic, {:.3} Hz kinematic ({:+.3} %)", s.bpfi_hz_dynamic, s.bpfi_hz_kinematic, s.bpfi_relative_error_percent);
+    println!("  {} steps in {:.2} s ({:.3e} ball-steps/s)", s.steps, s.wall_seconds, s.ball_steps_per_second);
+    Ok(())
+}
