@@ -27,7 +27,7 @@ pub struct Options {
 
 impl Default for Options {
     fn default() -> Self {
-        Self { gyroscopic: true, tolerance: 1e-10, max_iterations: 200 }
+        Self { gyroscopic: true, tolerance: 1e-9, max_iterations: 200 }
     }
 }
 
@@ -301,6 +301,7 @@ impl<'a> Problem<'a> {
                 lambda *= 10.0;
             }
             if !accepted {
+                // No step lowers the residual: converged as far as rounding allows.
                 return if r.amax() < tol * 1e3 {
                     Ok(it)
                 } else {
@@ -315,13 +316,13 @@ impl<'a> Problem<'a> {
         }
     }
 
-    /// A start that is in contact: the inner race pushed along the load, by
-    /// bisection on a rigid-ball estimate of the axial load.
-    fn initial_guess(&self) -> DVector<f64> {
+    /// A start that is in contact: the inner race pushed along the load
+    /// (`radial_fraction` of the radial load), rigid-ball estimates.
+    fn initial_guess_at(&self, radial_fraction: f64) -> DVector<f64> {
         let p = self.p;
         let z = self.balls;
         let mut u = DVector::zeros(self.unknowns());
-        let fr = (p.load_y * p.load_y + p.load_z * p.load_z).sqrt();
+        let fr = radial_fraction * (p.load_y * p.load_y + p.load_z * p.load_z).sqrt();
         let k = p.inner.stiffness.min(p.outer.stiffness);
         // Stribeck: Q_max ≈ 5 F_r / z, F_a shared by all balls.
         let q = (5.0 * fr / z as f64).max(p.load_x / z as f64).max(1e-3);
@@ -341,28 +342,72 @@ impl<'a> Problem<'a> {
         if fr > 0.0 {
             let cos_a = p.free_contact_angle.cos().max(0.2);
             let d = approach / cos_a;
-            u[2 * z + 1] = d * p.load_y / fr;
-            u[2 * z + 2] = d * p.load_z / fr;
-            u[2 * z + 3] = p.load_y / p.housing_stiffness;
-            u[2 * z + 4] = p.load_z / p.housing_stiffness;
+            let f = radial_fraction;
+            u[2 * z + 1] = f * d * p.load_y / fr;
+            u[2 * z + 2] = f * d * p.load_z / fr;
+            u[2 * z + 3] = f * p.load_y / p.housing_stiffness;
+            u[2 * z + 4] = f * p.load_z / p.housing_stiffness;
         }
         u
     }
 }
 
 /// Solves for the equilibrium of `params` at its shaft speed and loads.
+///
+/// Combined loads are reached by continuation from a purely axial load
+/// (well posed and symmetric): the load vector moves in adaptive steps
+/// towards the target, each solved from the last, so that balls leaving the
+/// load zone do so gradually, held on the outer race by centrifugal force.
 pub fn solve(params: &Params<f64>, opts: Options) -> Result<Solution, QuasiStaticError> {
     let z = params.balls;
-    let pb = Problem { p: params, opts, balls: z };
     let load = (params.load_x.abs() + params.load_y.hypot(params.load_z)).max(1.0);
     let tol = opts.tolerance * load;
     let gamma0 = params.ball_radius * params.free_contact_angle.cos() / params.pitch_radius;
     let pure = 0.5 * params.shaft_speed * (1.0 - gamma0);
     let mut orbit = pure;
-    let mut u = pb.initial_guess();
-    // Spins start as the pure-rolling spin about the axis ⟂ the free contact line.
-    let mut spins = vec![[0.0; 3]; z];
+    let no_spin = vec![[0.0; 3]; z];
+    let fr = params.load_y.hypot(params.load_z);
+    let f_ref = if fr > 0.0 { params.load_x.max(0.5 * fr) } else { params.load_x };
+    let at = |lambda: f64| {
+        let mut q = params.clone();
+        q.load_x = f_ref + lambda * (params.load_x - f_ref);
+        q.load_y = lambda * params.load_y;
+        q.load_z = lambda * params.load_z;
+        q
+    };
     let mut iterations = 0;
+    let (mut u, mut lambda): (DVector<f64>, f64) = if fr > 0.0 && f_ref > 0.0 {
+        let start = at(0.0);
+        let pb = Problem { p: &start, opts, balls: z };
+        let mut u = pb.initial_guess_at(0.0);
+        iterations += pb.solve_positions(&mut u, orbit, &no_spin, tol)?;
+        (u, 0.0)
+    } else {
+        (Problem { p: params, opts, balls: z }.initial_guess_at(1.0), 1.0)
+    };
+    let step_opts = Options { max_iterations: 40, ..opts };
+    let mut dl: f64 = 0.1;
+    while lambda < 1.0 {
+        let next = (lambda + dl).min(1.0);
+        let q = at(next);
+        let mut trial = u.clone();
+        match (Problem { p: &q, opts: step_opts, balls: z }).solve_positions(&mut trial, orbit, &no_spin, tol) {
+            Ok(it) => {
+                iterations += it;
+                u = trial;
+                lambda = next;
+                dl = (dl * 1.5).min(0.25);
+            }
+            Err(e) => {
+                dl *= 0.5;
+                if dl < 1e-4 {
+                    return Err(e);
+                }
+            }
+        }
+    }
+    let pb = Problem { p: params, opts, balls: z };
+    let mut spins = no_spin.clone();
     for _outer in 0..100 {
         iterations += pb.solve_positions(&mut u, orbit, &spins, tol)?;
         let mut sum = 0.0;

@@ -1,0 +1,139 @@
+//! The dynamic model of a healthy bearing: equilibrium, symmetry, integrator
+//! agreement, step convergence and cheap versions of MODEL.md §9's trends.
+
+use ballpass::config::{load_case, Case};
+use ballpass::model::state::{ball, BALL_STRIDE};
+use ballpass::model::{Model, Params, Probe};
+use ballpass::quasistatic::{solve, Options};
+use ballpass::sim::{self, Summary};
+
+fn case(sets: &[&str]) -> Case {
+    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+    load_case(Some("niu2015"), None, &sets).unwrap()
+}
+
+fn run(sets: &[&str]) -> Summary {
+    sim::run(&case(sets), None).unwrap().summary
+}
+
+#[test]
+fn quasi_static_loads_balance_the_applied_load() {
+    for sets in [&["operating.radial_load_n=1500"][..], &["operating.axial_load_n=500", "operating.radial_load_n=2000", "operating.shaft_rpm=6000"]] {
+        let c = case(sets);
+        let p = Params::from_case(&c).unwrap();
+        for gyroscopic in [false, true] {
+            let s = solve(&p, Options { gyroscopic, ..Default::default() }).unwrap();
+            let b = s.inner_race_force_balance_n;
+            let scale = c.operating.axial_load_n + c.operating.radial_load_n;
+            assert!(b.iter().all(|f| f.abs() < 1e-8 * scale), "force balance {b:?}");
+            // Σ Q_i sin α_i = F_a: the axial components of the inner contact loads.
+            let fa: f64 = s.balls.iter().map(|b| b.inner_load_n * b.inner_contact_angle_deg.to_radians().sin()).sum();
+            assert!((fa - c.operating.axial_load_n).abs() < 1e-6 * scale, "ΣQ sinα = {fa}");
+            // Radial load carried mostly by the balls under it (θ = 180° for −z).
+            let under = s.balls.iter().max_by(|a, b| a.inner_load_n.total_cmp(&b.inner_load_n)).unwrap();
+            assert!((under.azimuth_deg - 180.0).abs() < 360.0 / 14.0 + 1e-9, "max load at {}°", under.azimuth_deg);
+            // The housing carries the radial load through its spring.
+            let hz = s.housing_displacement_m[1] * c.housing.stiffness_n_m;
+            assert!((hz + c.operating.radial_load_n).abs() < 1e-3 * c.operating.radial_load_n, "housing {hz}");
+        }
+    }
+}
+
+#[test]
+fn pure_axial_load_gives_identical_balls() {
+    let c = case(&[]);
+    let p = Params::from_case(&c).unwrap();
+    let qs = solve(&p, Options::default()).unwrap();
+    let b0 = &qs.balls[0];
+    for b in &qs.balls {
+        assert!((b.inner_load_n - b0.inner_load_n).abs() < 1e-9 * b0.inner_load_n);
+        assert!((b.outer_contact_angle_deg - b0.outer_contact_angle_deg).abs() < 1e-9);
+    }
+    // Advance the dynamic model and compare every ball's state (its azimuth up to the pitch).
+    let model = Model::new(p.clone());
+    let mut y = qs.initial_state(&p, &model.layout);
+    let mut rk = ballpass::integrate::Rk4::new(y.len());
+    let mut f = |t: f64, y: &[f64], d: &mut [f64], _: bool| model.derivative(t, y, d, None);
+    for i in 0..3000 {
+        rk.step(&mut f, i as f64 * 1e-6, 1e-6, &mut y);
+    }
+    let first = &y[0..BALL_STRIDE];
+    for j in 1..p.balls {
+        let s = &y[j * BALL_STRIDE..(j + 1) * BALL_STRIDE];
+        for k in 0..BALL_STRIDE {
+            let expect = if k == ball::THETA { first[k] + j as f64 * p.pitch_angle } else { first[k] };
+            let scale = first[k].abs().max(if k <= ball::DR { 1e-6 } else { 1.0 });
+            assert!((s[k] - expect).abs() < 1e-7 * scale, "ball {} component {k}: {} vs {}", j + 1, s[k], expect);
+        }
+    }
+}
+
+#[test]
+fn quasi_static_start_is_near_dynamic_equilibrium() {
+    // Radial accelerations at t = 0 are small next to the contact load / mass:
+    // the two models share their contact geometry.
+    let c = case(&["operating.radial_load_n=1000"]);
+    let p = Params::from_case(&c).unwrap();
+    let qs = solve(&p, Options::default()).unwrap();
+    let model = Model::new(p.clone());
+    let y = qs.initial_state(&p, &model.layout);
+    let mut dy = vec![0.0; y.len()];
+    let mut probe = Probe::default();
+    model.derivative(0.0, &y, &mut dy, Some(&mut probe));
+    for j in 0..p.balls {
+        let q = probe.balls[j].outer_load.max(1.0);
+        let a = dy[j * BALL_STRIDE + ball::VR].abs().max(dy[j * BALL_STRIDE + ball::VX].abs());
+        // Traction (μ ≤ 0.08 of the load) is all that the quasi-static balance leaves out.
+        assert!(a * p.ball_mass < 0.1 * q, "ball {} accel {a} vs Q/m {}", j + 1, q / p.ball_mass);
+        // Same deflections (the dynamic load adds damping: the ball's orbit moves it
+        // relative to a displaced race).
+        assert!((probe.balls[j].inner_deflection - qs.balls[j].inner_deflection_m).abs() < 1e-12);
+        assert!((probe.balls[j].outer_deflection - qs.balls[j].outer_deflection_m).abs() < 1e-12);
+    }
+}
+
+#[test]
+fn rk4_and_rkf45_agree() {
+    let base = ["simulation.settle_s=0.002", "simulation.duration_s=0.004"];
+    let a = run(&base);
+    let b = run(&[base[0], base[1], "simulation.integrator=rkf45", "simulation.rtol=1e-9", "simulation.atol=1e-14"]);
+    let rel = (a.ball_orbit_speed_rad_s - b.ball_orbit_speed_rad_s).abs() / a.ball_orbit_speed_rad_s;
+    println!("orbit speed RK4 {} RKF45 {} (rel {rel:.2e}); RKF45 steps {:?}/{:?}", a.ball_orbit_speed_rad_s, b.ball_orbit_speed_rad_s, b.rkf45_accepted_steps, b.rkf45_rejected_steps);
+    assert!(rel < 1e-5, "relative difference {rel:e}");
+    assert!((a.contact_angle_inner_deg - b.contact_angle_inner_deg).abs() < 1e-4);
+    assert!((a.cage_speed_rad_s - b.cage_speed_rad_s).abs() / a.cage_speed_rad_s < 1e-5);
+}
+
+#[test]
+fn halving_the_step_changes_the_orbit_speed_by_under_a_hundredth_of_a_percent() {
+    let base = ["simulation.settle_s=0.03", "simulation.duration_s=0.01"];
+    let a = run(&base);
+    let b = run(&[base[0], base[1], "simulation.step_s=5e-7"]);
+    let rel = (a.ball_orbit_speed_rad_s - b.ball_orbit_speed_rad_s).abs() / b.ball_orbit_speed_rad_s;
+    println!("orbit speed h=1µs {} h=0.5µs {} (rel {rel:.2e})", a.ball_orbit_speed_rad_s, b.ball_orbit_speed_rad_s);
+    assert!(rel < 1e-4, "relative change {rel:e}");
+}
+
+#[test]
+fn skidding_trends_of_section_9() {
+    let window = ["simulation.settle_s=0.03", "simulation.duration_s=0.01"];
+    let at = |extra: &[&str]| {
+        let mut s: Vec<&str> = window.to_vec();
+        s.extend_from_slice(extra);
+        run(&s)
+    };
+    let fast = at(&[]);
+    let slow = at(&["operating.shaft_rpm=3000"]);
+    let light = at(&["operating.axial_load_n=500"]);
+    println!(
+        "skidding: 15000 r/min {:.3} %, 3000 r/min {:.3} %, 15000 r/min & 500 N {:.3} %",
+        fast.skidding_percent, slow.skidding_percent, light.skidding_percent
+    );
+    assert!(fast.skidding_percent > 0.0, "positive skidding at speed");
+    assert!(fast.contact_angle_inner_deg > 30.0 && fast.contact_angle_outer_deg < 30.0);
+    assert!(slow.skidding_percent.abs() < 1.0, "under 1 % at 3000 r/min, 2000 N");
+    assert!(fast.skidding_percent > slow.skidding_percent, "grows with speed");
+    assert!(light.skidding_percent > fast.skidding_percent, "falls with axial load");
+    assert!(fast.bpfo_relative_error_percent > 0.0 && fast.bpfi_relative_error_percent < 0.0);
+    assert!(light.bpfo_relative_error_percent > 3.0, "above 3 % at high speed and light load");
+}
