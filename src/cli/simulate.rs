@@ -46,8 +46,9 @@ pub fn run(a: Args) -> Result<()> {
         let rate = done as f64 * h / start.elapsed().as_secs_f64().max(1e-9);
         bar.set_message(format!("{:.4} simulated s/s", rate));
     };
-    let out = sim::run(&case, Some(&mut progress))?;
+    let out = sim::run(&case, Some(&mut progress));
     bar.finish_and_clear();
+    let out = out?;
     let s = &out.summary;
     if let Some(dir) = &a.out {
         let files = sim::files::write(dir, &case, &out)?;
