@@ -165,3 +165,54 @@ pub fn traction<T: Real>(
     }
     (force, moment)
 }
+
+/// Loads of the points of a pitted contact.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct PitLoads<T> {
+    pub low_edge: T,
+    pub high_edge: T,
+    pub bottom: T,
+}
+
+/// A contact whose nominal point lies over a pit (MODEL.md §6): each point
+/// of `pit` carries K δ_p^1.5 plus damping along its own direction
+/// (Eqs. 20–21); traction acts through the nominal contact with their sum.
+/// `tangent` is the rolling direction ⟂ ê; `centre_rate` the pit centre's
+/// angular speed relative to the contact ray.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+pub fn pitted_force<T: Real>(
+    p: &Params<T>,
+    race: &RaceParams<T>,
+    ball: &BallMotion<T>,
+    rm: &RaceMotion<T>,
+    g: &ContactGeometry<T>,
+    pit: &super::defect::PitContacts<T>,
+    tangent: Vec3<T>,
+    centre_rate: T,
+) -> (ContactForce<T>, PitLoads<T>) {
+    let rate = g.normal.dot(&(ball.velocity - rm.velocity));
+    let mut f = Vec3::zeros();
+    let mut total = T::zero();
+    let mut loads = [T::zero(); 3];
+    for (i, point) in [pit.low_edge, pit.high_edge, pit.bottom].into_iter().enumerate() {
+        let Some(pt) = point else { continue };
+        let ov = pt.overlap;
+        let q = (race.stiffness * ov * ov.sqrt() + race.damping * (rate + pt.slope * centre_rate)).max(T::zero());
+        f += (g.normal * pt.dir_n + tangent * pt.dir_t) * q;
+        total += q;
+        loads[i] = q;
+    }
+    let mut m = Vec3::zeros();
+    if total > T::zero() {
+        // Ellipse of the summed load: a = c_a Q^⅓ = axis_coefficient (Q/K)^⅓.
+        let semi_major = race.axis_coefficient * (total / race.stiffness).powf(T::c(1.0 / 3.0));
+        let (tf, tm) = traction(p, race, ball, rm, g, total, semi_major);
+        f += tf;
+        m += tm;
+    }
+    (
+        ContactForce { force: f, moment: m, load: total, angle: g.angle, deflection: g.deflection },
+        PitLoads { low_edge: loads[0], high_edge: loads[1], bottom: loads[2] },
+    )
+}

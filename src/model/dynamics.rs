@@ -4,7 +4,8 @@
 
 use super::cage::{self, CageMotion};
 use super::contact::{self, BallMotion, ContactForce, RaceMotion};
-use super::params::Params;
+use super::defect;
+use super::params::{DefectSite, Params};
 use super::real::{wrap_angle, Real, Vec3};
 use super::state::{ball, Layout, BALL_STRIDE};
 
@@ -19,6 +20,27 @@ pub struct Bodies<T> {
     pub time: T,
 }
 
+/// A contact lying over a defect, for impact detection and outputs.
+#[derive(Clone, Copy, Debug)]
+pub struct DefectProbe<T> {
+    /// Index into `Params::defects`, or −1 when the contact is not over one.
+    pub defect: i32,
+    /// Where the contact ray is in the pit: −1 at the entry edge, +1 at the exit.
+    pub progress: T,
+    pub entry_load: T,
+    pub exit_load: T,
+    pub bottom_load: T,
+    /// Signed interference at the exit edge (its first positive value is the impact).
+    pub exit_overlap: T,
+}
+
+impl<T: Real> Default for DefectProbe<T> {
+    fn default() -> Self {
+        let z = T::zero();
+        Self { defect: -1, progress: z, entry_load: z, exit_load: z, bottom_load: z, exit_overlap: z }
+    }
+}
+
 /// Contact results of one ball, for outputs.
 #[derive(Clone, Copy, Debug)]
 pub struct BallProbe<T> {
@@ -29,12 +51,24 @@ pub struct BallProbe<T> {
     pub inner_deflection: T,
     pub outer_deflection: T,
     pub pocket_load: T,
+    pub inner_defect: DefectProbe<T>,
+    pub outer_defect: DefectProbe<T>,
 }
 
 impl<T: Real> Default for BallProbe<T> {
     fn default() -> Self {
         let z = T::zero();
-        Self { inner_load: z, outer_load: z, inner_angle: z, outer_angle: z, inner_deflection: z, outer_deflection: z, pocket_load: z }
+        Self {
+            inner_load: z,
+            outer_load: z,
+            inner_angle: z,
+            outer_angle: z,
+            inner_deflection: z,
+            outer_deflection: z,
+            pocket_load: z,
+            inner_defect: DefectProbe::default(),
+            outer_defect: DefectProbe::default(),
+        }
     }
 }
 
@@ -42,6 +76,8 @@ impl<T: Real> Default for BallProbe<T> {
 #[derive(Clone, Copy, Debug)]
 pub struct BallOutput<T> {
     pub derivative: [T; BALL_STRIDE],
+    /// dq/dt of the ball's attitude when it is tracked.
+    pub orientation_derivative: [T; 4],
     /// Force on the inner race, inertial x, y, z.
     pub inner_reaction: [T; 3],
     /// Force on the outer race (housing), inertial y, z.
@@ -66,6 +102,15 @@ impl<T: Real> Default for Probe<T> {
     }
 }
 
+/// What a contact needs to know about where its ball is.
+struct Crossing<T> {
+    j: usize,
+    theta: T,
+    theta_dot: T,
+    time: T,
+    spall: Option<Vec3<T>>,
+}
+
 /// Ball-frame (θ, r) components to inertial (y, z).
 #[inline(always)]
 pub fn to_inertial<T: Real>(v: &Vec3<T>, s: T, c: T) -> (T, T) {
@@ -78,6 +123,13 @@ pub fn to_local<T: Real>(y: T, z: T, s: T, c: T) -> (T, T) {
     (y * c - z * s, y * s + z * c)
 }
 
+/// Which raceway a contact is with.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RaceKind {
+    Inner,
+    Outer,
+}
+
 /// The dynamic model of one bearing.
 #[derive(Clone, Debug)]
 pub struct Model<T> {
@@ -85,9 +137,19 @@ pub struct Model<T> {
     pub layout: Layout,
 }
 
+/// Rotates v by the unit quaternion q = (w, x, y, z).
+#[inline(always)]
+pub fn rotate<T: Real>(q: &[T], v: [T; 3]) -> [T; 3] {
+    let (w, u) = (q[0], Vec3::new(q[1], q[2], q[3]));
+    let v = Vec3::new(v[0], v[1], v[2]);
+    let t = u.cross(&v) * T::c(2.0);
+    let r = v + t * w + u.cross(&t);
+    [r.x, r.y, r.z]
+}
+
 impl<T: Real> Model<T> {
     pub fn new(params: Params<T>) -> Self {
-        let layout = Layout::new(params.balls, 0);
+        let layout = Layout::new(params.balls, params.oriented);
         Self { params, layout }
     }
 
@@ -105,8 +167,9 @@ impl<T: Real> Model<T> {
     }
 
     /// Forces on ball `j` and their reactions: one shader invocation's work.
+    /// `q` is the ball's attitude when a spall on it is tracked.
     #[inline(always)]
-    pub fn ball(&self, j: usize, s: &[T], b: &Bodies<T>) -> BallOutput<T> {
+    pub fn ball(&self, j: usize, s: &[T], q: Option<&[T]>, b: &Bodies<T>) -> BallOutput<T> {
         let p = &self.params;
         let theta = s[ball::THETA];
         let theta_dot = s[ball::THETA_DOT];
@@ -132,8 +195,19 @@ impl<T: Real> Model<T> {
             velocity: Vec3::new(T::zero(), ovt, ovr),
             spin: T::zero(),
         };
-        let fi = self.race_contact(&p.inner, &motion, &inner);
-        let fo = self.race_contact(&p.outer, &motion, &outer);
+        // A spall on this ball: its direction in the azimuth frame.
+        let (spall, mut dq) = (q.map(|q| {
+            let n = (q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]).sqrt();
+            let qn = [q[0] / n, q[1] / n, q[2] / n, q[3] / n];
+            let slot = p.ball_slot[j].expect("oriented ball");
+            let d = p.defects.iter().find(|d| d.site == DefectSite::Ball { ball: j, slot }).expect("ball defect").body_direction;
+            let di = rotate(&qn, d);
+            let (dt, dr) = to_local(di[1], di[2], sin_t, cos_t);
+            Vec3::new(di[0], dt, dr)
+        }), [T::zero(); 4]);
+        let ctx = Crossing { j, theta, theta_dot, time: b.time, spall };
+        let (fi, pi) = self.race_contact(RaceKind::Inner, &motion, &inner, &ctx);
+        let (fo, po) = self.race_contact(RaceKind::Outer, &motion, &outer, &ctx);
         let delta = wrap_angle(theta - b.cage.phi - T::c(j as f64) * p.pitch_angle);
         let fp = cage::pocket(p, &motion, &b.cage, delta, sin_t, cos_t);
 
@@ -153,12 +227,22 @@ impl<T: Real> Model<T> {
         d[ball::WX] = m.x * inv_i;
         d[ball::WT] = m.y * inv_i - theta_dot * s[ball::WR];
         d[ball::WR] = m.z * inv_i + theta_dot * s[ball::WT];
+        if let Some(q) = q {
+            // q̇ = ½ (0, ω) ⊗ q with ω in inertial axes.
+            let (wy, wz) = to_inertial(&motion.omega, sin_t, cos_t);
+            let w = Vec3::new(motion.omega.x, wy, wz);
+            let v = Vec3::new(q[1], q[2], q[3]);
+            let half = T::c(0.5);
+            let vd = (w * q[0] + w.cross(&v)) * half;
+            dq = [-w.dot(&v) * half, vd.x, vd.y, vd.z];
+        }
 
         let (iy, iz) = to_inertial(&fi.force, sin_t, cos_t);
         let (oy, oz) = to_inertial(&fo.force, sin_t, cos_t);
         let (py, pz) = to_inertial(&fp.force, sin_t, cos_t);
         BallOutput {
             derivative: d,
+            orientation_derivative: dq,
             inner_reaction: [-fi.force.x, -iy, -iz],
             outer_reaction: [-oy, -oz],
             cage_reaction: [-py, -pz, fp.cage_torque],
@@ -170,14 +254,112 @@ impl<T: Real> Model<T> {
                 inner_deflection: fi.deflection,
                 outer_deflection: fo.deflection,
                 pocket_load: fp.load,
+                inner_defect: pi,
+                outer_defect: po,
             },
         }
     }
 
+    /// A ball/race contact, pitted when a defect lies under it.
     #[inline(always)]
-    fn race_contact(&self, race: &super::params::RaceParams<T>, ball: &BallMotion<T>, rm: &RaceMotion<T>) -> ContactForce<T> {
-        let g = contact::geometry(&self.params, race, ball, rm);
-        contact::force(&self.params, race, ball, rm, &g, g.deflection, g.normal)
+    fn race_contact(&self, kind: RaceKind, ball: &BallMotion<T>, rm: &RaceMotion<T>, cx: &Crossing<T>) -> (ContactForce<T>, DefectProbe<T>) {
+        let p = &self.params;
+        let race = if kind == RaceKind::Inner { &p.inner } else { &p.outer };
+        let g = contact::geometry(p, race, ball, rm);
+        let none = DefectProbe::default();
+        // A pit only removes material: no nominal overlap, no contact at all.
+        if g.deflection <= T::zero() || p.defects.is_empty() {
+            return (contact::force(p, race, ball, rm, &g, g.deflection, g.normal), none);
+        }
+        let concave = kind == RaceKind::Outer;
+        let cos_a = g.normal.z.abs();
+        // Distance of the contact point from the race axis, and the race's
+        // radius of curvature along the rolling direction (Meusnier).
+        let r_c = g.centre_offset.z + (p.ball_radius - g.deflection) * g.normal.z;
+        let r_race = r_c / cos_a;
+        // The rolling direction in the contact's tangent plane.
+        let e_t = Vec3::new(T::zero(), T::one(), T::zero());
+        let tangent = (e_t - g.normal * g.normal.y).normalize();
+        for (i, d) in p.defects.iter().enumerate() {
+            let (surface, centre, half, rate) = match d.site {
+                DefectSite::Outer | DefectSite::Inner => {
+                    let inner_site = d.site == DefectSite::Inner;
+                    if inner_site != (kind == RaceKind::Inner) {
+                        continue;
+                    }
+                    let (theta_d, speed) = if inner_site { (d.angle + p.shaft_speed * cx.time, p.shaft_speed) } else { (d.angle, T::zero()) };
+                    let rel = wrap_angle(theta_d - cx.theta);
+                    // Cheap rejection before any trigonometry.
+                    if rel.abs() * r_c > T::c(2.0) * d.half_width {
+                        continue;
+                    }
+                    (defect::Surface::Race { concave }, rel * cos_a, d.half_width / r_race, (speed - cx.theta_dot) * cos_a)
+                }
+                DefectSite::Ball { ball: b, .. } => {
+                    if b != cx.j {
+                        continue;
+                    }
+                    let Some(sd) = cx.spall else { continue };
+                    let binormal = g.normal.cross(&tangent);
+                    let (dn, dt, db) = (sd.dot(&g.normal), sd.dot(&tangent), sd.dot(&binormal));
+                    let half = d.half_width / p.ball_radius;
+                    if dn <= T::zero() || db.abs() > half.sin() {
+                        continue;
+                    }
+                    // The spall turns with the ball relative to the orbiting contact frame.
+                    let rel_omega = ball.omega + Vec3::new(cx.theta_dot, T::zero(), T::zero());
+                    (defect::Surface::Ball { concave_race: concave }, dt.atan2(dn), half, rel_omega.dot(&binormal))
+                }
+            };
+            let Some(pit) = defect::pit_contacts(surface, g.deflection, p.ball_radius, r_race, centre, half, d.depth, d.point_mass) else {
+                continue;
+            };
+            let (f, loads) = contact::pitted_force(p, race, ball, rm, &g, &pit, tangent, rate);
+            // The contact ray leaves the pit through the edge the pit moves away from.
+            let exit_high = rate < T::zero();
+            let progress = if exit_high { -centre / half } else { centre / half };
+            let probe = DefectProbe {
+                defect: i as i32,
+                progress,
+                entry_load: if exit_high { loads.low_edge } else { loads.high_edge },
+                exit_load: if exit_high { loads.high_edge } else { loads.low_edge },
+                bottom_load: loads.bottom,
+                exit_overlap: if exit_high { pit.high_overlap } else { pit.low_overlap },
+            };
+            return (f, probe);
+        }
+        (contact::force(p, race, ball, rm, &g, g.deflection, g.normal), none)
+    }
+
+    /// Puts each ball spall on its ball's rolling track as it is in state `y`:
+    /// the circle of body points passing through the outer contact, i.e. the
+    /// orbit of ê_o about the ball's rotation relative to the orbiting frame,
+    /// ω + θ̇ e_x, at the defect's angle from the contact. With α_i ≠ α_o the
+    /// inner contact runs on another track, so at speed a ball spall may
+    /// strike one race only; at low speed both contacts share the track.
+    pub fn place_ball_spalls(&mut self, y: &[T]) {
+        let l = self.layout;
+        for i in 0..self.params.defects.len() {
+            let d = self.params.defects[i];
+            let DefectSite::Ball { ball: j, slot } = d.site else { continue };
+            let s = &y[l.ball(j)..l.ball(j) + BALL_STRIDE];
+            let (sin_t, cos_t) = s[ball::THETA].sin_cos();
+            let b = self.bodies(T::zero(), y);
+            let (ot, or) = to_local(b.housing[0], b.housing[1], sin_t, cos_t);
+            let rm = RaceMotion { displacement: Vec3::new(T::zero(), ot, or), velocity: Vec3::zeros(), spin: T::zero() };
+            let motion = BallMotion { x: s[ball::X], dr: s[ball::DR], velocity: Vec3::zeros(), omega: Vec3::zeros() };
+            let e = contact::geometry(&self.params, &self.params.outer, &motion, &rm).normal;
+            let w = Vec3::new(s[ball::WX] + s[ball::THETA_DOT], s[ball::WT], s[ball::WR]);
+            let k = if w.norm() > T::zero() { w.normalize() } else { Vec3::new(T::one(), T::zero(), T::zero()) };
+            let (sa, ca) = d.angle.sin_cos();
+            let v = e * ca + k.cross(&e) * sa + k * (k.dot(&e) * (T::one() - ca));
+            let (vy, vz) = to_inertial(&v, sin_t, cos_t);
+            // Into the body frame: the inverse rotation of the current attitude.
+            let q = &y[l.orientation(slot)..l.orientation(slot) + 4];
+            let n = (q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]).sqrt();
+            let conj = [q[0] / n, -q[1] / n, -q[2] / n, -q[3] / n];
+            self.params.defects[i].body_direction = rotate(&conj, [v.x, vy, vz]);
+        }
     }
 
     /// dy/dt at (t, y); fills `probe` when given.
@@ -194,8 +376,12 @@ impl<T: Real> Model<T> {
         // Reductions in ball order: the shader reduces in the same fixed order.
         for j in 0..p.balls {
             let o = l.ball(j);
-            let out = self.ball(j, &y[o..o + BALL_STRIDE], &b);
+            let slot = p.ball_slot[j].map(|k| l.orientation(k));
+            let out = self.ball(j, &y[o..o + BALL_STRIDE], slot.map(|q| &y[q..q + 4]), &b);
             dy[o..o + BALL_STRIDE].copy_from_slice(&out.derivative);
+            if let Some(q) = slot {
+                dy[q..q + 4].copy_from_slice(&out.orientation_derivative);
+            }
             for k in 0..3 {
                 inner_f[k] += out.inner_reaction[k];
                 cage_f[k] += out.cage_reaction[k];

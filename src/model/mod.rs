@@ -3,6 +3,8 @@
 
 pub mod cage;
 pub mod contact;
+pub mod cost;
+pub mod defect;
 pub mod dynamics;
 pub mod params;
 pub mod real;

@@ -5,7 +5,7 @@ use super::real::Real;
 use super::traction::Traction;
 use crate::bearing::hertz::{effective_modulus, Curvature, HertzContact};
 use crate::bearing::Geometry;
-use crate::config::{Case, CaseError, Guidance};
+use crate::config::{BallModel, Case, CaseError, DefectRace, Guidance};
 
 /// One raceway's contact constants, in deviation form: positions of the
 /// groove-centre circle relative to the pitch circle, never absolute radii.
@@ -45,6 +45,35 @@ pub struct CageParams<T> {
     pub friction_speed: T,
 }
 
+/// Where a defect sits.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DefectSite {
+    /// Fixed in the housing at azimuth `angle`.
+    Outer,
+    /// Turning with the inner race: azimuth `angle` + Ω_i t.
+    Inner,
+    /// On ball `ball` (0-based), whose orientation is state slot `slot`.
+    Ball { ball: usize, slot: usize },
+}
+
+/// One spall (MODEL.md §6).
+#[derive(Clone, Copy, Debug)]
+pub struct DefectParams<T> {
+    pub site: DefectSite,
+    /// w_d / 2, along the rolling direction (m).
+    pub half_width: T,
+    pub depth: T,
+    /// θ_d (outer), θ_d0 (inner); for a ball spall its angle from the outer
+    /// contact along the rolling circle at t = 0 (rad).
+    pub angle: T,
+    /// The ball as a point (older models), for comparison.
+    pub point_mass: bool,
+    /// Ball spall: its direction in the ball's body frame (= inertial at t = 0);
+    /// first on the great circle through the nominal outer contact, then put
+    /// on the ball's actual rolling track by `quasistatic::Solution::place_ball_spalls`.
+    pub body_direction: [T; 3],
+}
+
 #[derive(Clone, Debug)]
 pub struct Params<T> {
     pub balls: usize,
@@ -73,6 +102,10 @@ pub struct Params<T> {
     pub pitch_angle: T,
     /// α0, rad.
     pub free_contact_angle: T,
+    pub defects: Vec<DefectParams<T>>,
+    /// Per ball: the orientation slot if a spall on it needs its attitude.
+    pub ball_slot: Vec<Option<usize>>,
+    pub oriented: usize,
 }
 
 /// Hertz constants of both raceways at the free contact angle.
@@ -157,6 +190,43 @@ impl Params<f64> {
         };
         let o = &case.operating;
         let az = o.radial_load_azimuth_deg.to_radians();
+        let mut ball_slot = vec![None; g.balls];
+        let mut oriented = 0;
+        let mut defects = Vec::new();
+        for df in case.active_defects() {
+            let site = match df.race {
+                DefectRace::Outer => DefectSite::Outer,
+                DefectRace::Inner => DefectSite::Inner,
+                DefectRace::Ball => {
+                    let ball = df.ball as usize - 1;
+                    let slot = *ball_slot[ball].get_or_insert_with(|| {
+                        oriented += 1;
+                        oriented - 1
+                    });
+                    DefectSite::Ball { ball, slot }
+                }
+                DefectRace::None => unreachable!("filtered by active_defects"),
+            };
+            let a = df.angle_deg.to_radians();
+            let body_direction = if let DefectSite::Ball { ball, .. } = site {
+                // On the rolling circle through the nominal outer contact
+                // ê_o = (sin α0, 0, cos α0) and e_θ, in the ball's azimuth frame at t = 0.
+                let (sa, ca) = a.sin_cos();
+                let local = [ca * g.contact_angle.sin(), sa, ca * g.contact_angle.cos()];
+                let (st, ct) = (ball as f64 * g.ball_pitch_angle()).sin_cos();
+                [local[0], local[1] * ct + local[2] * st, -local[1] * st + local[2] * ct]
+            } else {
+                [0.0; 3]
+            };
+            defects.push(DefectParams {
+                site,
+                half_width: 0.5 * df.width_m,
+                depth: df.depth_m,
+                angle: a,
+                point_mass: df.ball_model == BallModel::Point,
+                body_direction,
+            });
+        }
         Ok(Params {
             balls: g.balls,
             pitch_radius: 0.5 * g.pitch_diameter,
@@ -179,6 +249,9 @@ impl Params<f64> {
             load_z: o.radial_load_n * az.cos(),
             pitch_angle: g.ball_pitch_angle(),
             free_contact_angle: g.contact_angle,
+            defects,
+            ball_slot,
+            oriented,
         })
     }
 
@@ -230,6 +303,20 @@ impl Params<f64> {
             load_z: T::c(self.load_z),
             pitch_angle: T::c(self.pitch_angle),
             free_contact_angle: T::c(self.free_contact_angle),
+            defects: self
+                .defects
+                .iter()
+                .map(|d| DefectParams {
+                    site: d.site,
+                    half_width: T::c(d.half_width),
+                    depth: T::c(d.depth),
+                    angle: T::c(d.angle),
+                    point_mass: d.point_mass,
+                    body_direction: d.body_direction.map(T::c),
+                })
+                .collect(),
+            ball_slot: self.ball_slot.clone(),
+            oriented: self.oriented,
         }
     }
 }

@@ -105,6 +105,10 @@ impl Solution {
         let h = layout.housing();
         y[h] = self.housing_displacement_m[0];
         y[h + 1] = self.housing_displacement_m[1];
+        // Tracked attitudes start as the identity (body axes = inertial axes).
+        for k in 0..layout.oriented {
+            y[layout.orientation(k)] = 1.0;
+        }
         y
     }
 }

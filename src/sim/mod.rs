@@ -2,10 +2,14 @@
 //! recording, and the derived quantities of MODEL.md §7.
 
 mod check;
+pub mod crossing;
 pub mod files;
+pub mod impacts;
 mod summary;
 
 pub use check::{check_state, Divergence};
+pub use crossing::Crossing;
+pub use impacts::{Impact, SpacingStats};
 pub use summary::Summary;
 
 use std::time::Instant;
@@ -46,12 +50,18 @@ pub struct Series {
     pub inner_angle_deg: Vec<f64>,
     pub outer_angle_deg: Vec<f64>,
     pub shaft_revolutions: Vec<f64>,
+    /// With defects: the contact load on the defective race of the ball
+    /// nearest the (first) defect, and that ball's orbit speed.
+    pub defect_zone_load: Vec<f64>,
+    pub defect_zone_orbit_speed: Vec<f64>,
 }
 
 pub struct Output {
     pub summary: Summary,
     pub series: Series,
     pub quasi_static: Solution,
+    pub impacts: Vec<Impact>,
+    pub crossing: Option<Crossing>,
 }
 
 /// Progress: (steps done, steps in all).
@@ -61,12 +71,13 @@ pub type Progress<'a> = &'a mut dyn FnMut(u64, u64);
 pub fn run(case: &Case, mut progress: Option<Progress>) -> Result<Output, SimError> {
     case.validate()?;
     let params = Params::from_case(case)?;
-    let model = Model::new(params.clone());
     let qs = quasistatic::solve(
         &params,
         quasistatic::Options { gyroscopic: case.simulation.gyroscopic_start, ..Default::default() },
     )?;
+    let mut model = Model::new(params.clone());
     let mut y = qs.initial_state(&params, &model.layout);
+    model.place_ball_spalls(&y);
     let sim = &case.simulation;
     let h = sim.step_s;
     let m = case.decimation();
@@ -100,13 +111,24 @@ pub fn run(case: &Case, mut progress: Option<Progress>) -> Result<Output, SimErr
     let mut angle_count = 0u64;
     let start = Instant::now();
     let shaft = params.shaft_speed;
+    let has_defects = !params.defects.is_empty();
+    let settle_t = settle_steps as f64 * h;
+    let end_t = end_window as f64 * h;
+    let mut tracker = impacts::Tracker::new(params.balls, settle_t);
+    // Figs. 9–10 window: 100 µs before a contact enters a pit to 500 µs after.
+    let mut capture = crossing::Capture::new(params.balls, (100e-6 / h).round() as usize, (500e-6 / h).round() as usize, settle_t);
 
     for step in 0..total_steps {
         let t = step as f64 * h;
+        if step == settle_steps && step > 0 {
+            // Where a ball spall sits is defined on the track as recording starts.
+            model.place_ball_spalls(&y);
+        }
         let in_window = step >= settle_steps && step < end_window && (step - settle_steps) % m as u64 == 0;
+        let want_probe = in_window || (has_defects && step >= settle_steps && step <= end_window);
         {
             let mut sys = |tt: f64, yy: &[f64], dy: &mut [f64], first: bool| {
-                model.derivative(tt, yy, dy, if first && in_window { Some(&mut probe) } else { None });
+                model.derivative(tt, yy, dy, if first && want_probe { Some(&mut probe) } else { None });
             };
             if step == settle_steps {
                 for j in 0..params.balls {
@@ -135,6 +157,13 @@ pub fn run(case: &Case, mut progress: Option<Progress>) -> Result<Output, SimErr
         if let Some(d) = check_state(&params, &l, &y, (step + 1) as f64 * h, step + 1) {
             return Err(SimError::Diverged(d));
         }
+        if want_probe && has_defects {
+            tracker.observe(t, h, &probe);
+            if t < end_t && !capture.done() {
+                let orbit: Vec<f64> = (0..params.balls).map(|j| k1[l.ball(j) + ball::THETA]).collect();
+                capture.push(t, [k1[l.housing() + 2], k1[l.housing() + 3]], orbit, &probe.balls);
+            }
+        }
         // The signal: housing acceleration at the start of this step.
         if step >= feed_from {
             let (ay, az) = (k1[l.housing() + 2], k1[l.housing() + 3]);
@@ -160,6 +189,11 @@ pub fn run(case: &Case, mut progress: Option<Progress>) -> Result<Output, SimErr
             series.outer_load.push(b1.outer_load);
             series.inner_angle_deg.push(b1.inner_angle.to_degrees());
             series.outer_angle_deg.push(b1.outer_angle.to_degrees());
+            if let Some(d) = params.defects.first() {
+                let (j, load) = defect_zone(&params, d, &l, &y, &probe, t);
+                series.defect_zone_load.push(load);
+                series.defect_zone_orbit_speed.push(k1[l.ball(j) + ball::THETA]);
+            }
             for bp in &probe.balls {
                 angle_sum[0] += bp.inner_angle;
                 angle_sum[1] += bp.outer_angle;
@@ -201,6 +235,30 @@ pub fn run(case: &Case, mut progress: Option<Progress>) -> Result<Output, SimErr
         accepted: rkf.accepted,
         rejected: rkf.rejected,
     };
-    let summary = Summary::new(case, &qs, &series, &stats);
-    Ok(Output { summary, series, quasi_static: qs })
+    let impact_stats = tracker.stats(params.defects.len());
+    let crossing = capture.finish();
+    let mut summary = Summary::new(case, &qs, &series, &stats);
+    summary.impacts = impact_stats;
+    summary.crossing = crossing.as_ref().map(summary::CrossingSummary::new);
+    Ok(Output { summary, series, quasi_static: qs, impacts: tracker.impacts, crossing })
+}
+
+/// The ball nearest the defect and its load on the defective race.
+fn defect_zone(p: &Params<f64>, d: &crate::model::params::DefectParams<f64>, l: &crate::model::Layout, y: &[f64], probe: &Probe<f64>, t: f64) -> (usize, f64) {
+    use crate::model::params::DefectSite;
+    use crate::model::real::wrap_angle;
+    match d.site {
+        DefectSite::Ball { ball, .. } => (ball, probe.balls[ball].outer_load.max(probe.balls[ball].inner_load)),
+        DefectSite::Outer | DefectSite::Inner => {
+            let theta_d = if d.site == DefectSite::Inner { d.angle + p.shaft_speed * t } else { d.angle };
+            let j = (0..p.balls)
+                .min_by(|&a, &b| {
+                    let th = |j: usize| wrap_angle(theta_d - y[l.ball(j) + ball::THETA]).abs();
+                    th(a).total_cmp(&th(b))
+                })
+                .unwrap_or(0);
+            let b = &probe.balls[j];
+            (j, if d.site == DefectSite::Inner { b.inner_load } else { b.outer_load })
+        }
+    }
 }

@@ -66,6 +66,66 @@ pub struct Summary {
     pub rkf45_accepted_steps: Option<u64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub rkf45_rejected_steps: Option<u64>,
+    /// Per defect: spacing of successive impacts in the recorded window.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub impacts: Vec<super::SpacingStats>,
+    /// The first crossing of a defect in the recorded window (Figs. 9–10).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub crossing: Option<CrossingSummary>,
+}
+
+/// The landmarks of one crossing.
+#[derive(Clone, Debug, Serialize)]
+pub struct CrossingSummary {
+    pub ball: usize,
+    pub race: String,
+    pub defect: usize,
+    pub entry_time_s: f64,
+    /// Load on the defective race just before entry, and its minimum while over the pit.
+    pub load_before_n: f64,
+    pub min_load_in_pit_n: f64,
+    /// Time with no load at all on the defective race (the 'hanging' stage).
+    pub hanging_s: f64,
+    pub impact_time_s: Option<f64>,
+    /// The contact ray's position in the pit at first touch of the exit edge (−1 … +1).
+    pub progress_at_impact: Option<f64>,
+    pub peak_force_n: f64,
+    pub orbit_speed_at_entry_rad_s: f64,
+    pub max_orbit_speed_in_pit_rad_s: f64,
+    pub orbit_speed_after_impact_rad_s: f64,
+    /// The smaller of the two contact loads during the crossing window.
+    pub min_inner_load_n: f64,
+    pub min_outer_load_n: f64,
+}
+
+impl CrossingSummary {
+    pub fn new(c: &super::Crossing) -> Self {
+        let in_pit: Vec<usize> = (0..c.time_s.len()).filter(|&i| c.progress[i].is_finite()).collect();
+        let first = in_pit.first().copied().unwrap_or(0);
+        let last = in_pit.last().copied().unwrap_or(0);
+        let load = if c.race == "inner" { &c.inner_load } else { &c.outer_load };
+        let h = if c.time_s.len() > 1 { c.time_s[1] - c.time_s[0] } else { 0.0 };
+        let impact = (first..=last).find(|&i| c.exit_edge_load[i] > 0.0);
+        let peak_i = (first..c.time_s.len()).max_by(|&a, &b| load[a].total_cmp(&load[b])).unwrap_or(first);
+        let after = impact.map(|i| (i..c.time_s.len()).take((20e-6 / h.max(1e-12)) as usize).map(|k| c.orbit_speed[k]).fold(f64::INFINITY, f64::min));
+        CrossingSummary {
+            ball: c.ball,
+            race: c.race.to_string(),
+            defect: c.defect,
+            entry_time_s: c.time_s[first],
+            load_before_n: load[first.saturating_sub(1)],
+            min_load_in_pit_n: (first..=last).map(|i| load[i]).fold(f64::INFINITY, f64::min),
+            hanging_s: (first..=last).filter(|&i| load[i] == 0.0).count() as f64 * h,
+            impact_time_s: impact.map(|i| c.time_s[i]),
+            progress_at_impact: impact.map(|i| c.progress[i]),
+            peak_force_n: load[peak_i],
+            orbit_speed_at_entry_rad_s: c.orbit_speed[first],
+            max_orbit_speed_in_pit_rad_s: (first..impact.unwrap_or(last).max(first)).map(|i| c.orbit_speed[i]).fold(f64::NEG_INFINITY, f64::max),
+            orbit_speed_after_impact_rad_s: after.unwrap_or(f64::NAN),
+            min_inner_load_n: c.inner_load.iter().cloned().fold(f64::INFINITY, f64::min),
+            min_outer_load_n: c.outer_load.iter().cloned().fold(f64::INFINITY, f64::min),
+        }
+    }
 }
 
 fn mean(v: &[f64]) -> f64 {
@@ -126,6 +186,8 @@ impl Summary {
             ball_steps_per_second: w.steps as f64 * z / w.wall_seconds.max(1e-12),
             rkf45_accepted_steps: rkf.then_some(w.accepted),
             rkf45_rejected_steps: rkf.then_some(w.rejected),
+            impacts: Vec::new(),
+            crossing: None,
         }
     }
 }
