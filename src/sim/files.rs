@@ -67,5 +67,83 @@ pub fn write(dir: &Path, case: &Case, out: &Output) -> anyhow::Result<Vec<String
     )
     .map_err(|e| anyhow::anyhow!("plot: {e}"))?;
     written.push("speeds.png".into());
+    if !case.active_defects().collect::<Vec<_>>().is_empty() {
+        written.extend(write_defects(dir, case, out)?);
+    }
+    Ok(written)
+}
+
+/// Defect outputs: the defect-zone series, the impact list and one crossing.
+fn write_defects(dir: &Path, case: &Case, out: &Output) -> anyhow::Result<Vec<String>> {
+    let mut written = Vec::new();
+    let s = &out.series;
+    for (name, data) in [("defect_zone_load_n.npy", &s.defect_zone_load), ("defect_zone_orbit_speed_rad_s.npy", &s.defect_zone_orbit_speed)] {
+        npy::write_f64(&dir.join(name), data)?;
+        written.push(name.to_string());
+    }
+    let mut w = csv::Writer::from_writer(Vec::new());
+    for i in &out.impacts {
+        w.serialize(i)?;
+    }
+    if out.impacts.is_empty() {
+        w.write_record(["ball", "race", "defect", "entry_time_s", "time_s", "peak_force_n", "peak_time_s", "progress_at_impact"])?;
+    }
+    crate::io::write_atomic(&dir.join("impacts.csv"), &w.into_inner()?)?;
+    written.push("impacts.csv".into());
+    let Some(c) = &out.crossing else { return Ok(written) };
+    let rev: Vec<f64> = c.time_s.iter().map(|t| t * case.shaft_hz()).collect();
+    let arrays: [(&str, &[f64]); 10] = [
+        ("crossing_time_s.npy", &c.time_s),
+        ("crossing_shaft_revolutions.npy", &rev),
+        ("crossing_inner_load_n.npy", &c.inner_load),
+        ("crossing_outer_load_n.npy", &c.outer_load),
+        ("crossing_entry_edge_load_n.npy", &c.entry_edge_load),
+        ("crossing_exit_edge_load_n.npy", &c.exit_edge_load),
+        ("crossing_housing_acceleration_y.npy", &c.housing_acceleration_y),
+        ("crossing_housing_acceleration_z.npy", &c.housing_acceleration_z),
+        ("crossing_orbit_speed_rad_s.npy", &c.orbit_speed),
+        ("crossing_progress.npy", &c.progress),
+    ];
+    for (name, data) in arrays {
+        npy::write_f64(&dir.join(name), data)?;
+        written.push(name.to_string());
+    }
+    let d = &case.active_defects().nth(c.defect).cloned().unwrap_or_default();
+    plot::stacked(
+        &dir.join("crossing.png"),
+        &format!(
+            "ball {} crossing a {:.2} × {:.2} mm spall ({}) at {} r/min",
+            c.ball,
+            d.width_m * 1e3,
+            d.depth_m * 1e3,
+            format!("{:?}", d.race).to_lowercase(),
+            case.operating.shaft_rpm
+        ),
+        "shaft revolutions",
+        &rev,
+        &[
+            Panel {
+                y_label: "contact force [N]".into(),
+                curves: vec![
+                    Curve { label: "inner race".into(), y: &c.inner_load, color: PALETTE[2] },
+                    Curve { label: "outer race".into(), y: &c.outer_load, color: PALETTE[3] },
+                    Curve { label: "exit edge".into(), y: &c.exit_edge_load, color: PALETTE[1] },
+                ],
+                reference: None,
+            },
+            Panel {
+                y_label: "housing acceleration y [m/s²]".into(),
+                curves: vec![Curve { label: "y".into(), y: &c.housing_acceleration_y, color: PALETTE[0] }],
+                reference: None,
+            },
+            Panel {
+                y_label: "orbit speed [rad/s]".into(),
+                curves: vec![Curve { label: format!("ball {}", c.ball), y: &c.orbit_speed, color: PALETTE[4] }],
+                reference: None,
+            },
+        ],
+    )
+    .map_err(|e| anyhow::anyhow!("plot: {e}"))?;
+    written.push("crossing.png".into());
     Ok(written)
 }
