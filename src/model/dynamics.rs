@@ -362,6 +362,46 @@ impl<T: Real> Model<T> {
         }
     }
 
+    /// The bodies' derivative (cage 6, inner race 6, housing 4) from the
+    /// reactions the balls reduced onto them: one lane's work on the GPU.
+    /// `inner_f` already holds the applied load.
+    #[inline(always)]
+    pub fn bodies_derivative(&self, b: &Bodies<T>, mut inner_f: [T; 3], mut outer_f: [T; 2], cage_f: [T; 3]) -> ([T; 16], cage::LandForce<T>) {
+        let p = &self.params;
+        let land_body = if cage::guided_by_outer(p) {
+            [b.housing[0], b.housing[1], b.housing[2], b.housing[3], T::zero()]
+        } else {
+            [b.inner[1], b.inner[2], b.inner[4], b.inner[5], p.shaft_speed]
+        };
+        let lf = cage::land(p, &b.cage, land_body);
+        if cage::guided_by_outer(p) {
+            outer_f[0] -= lf.fy;
+            outer_f[1] -= lf.fz;
+        } else {
+            inner_f[1] -= lf.fy;
+            inner_f[2] -= lf.fz;
+        }
+        let cp = &p.cage;
+        let mut d = [T::zero(); 16];
+        d[0] = b.cage.phi_dot;
+        d[1] = b.cage.vy;
+        d[2] = b.cage.vz;
+        d[3] = (cage_f[2] + lf.torque) / cp.polar_inertia;
+        d[4] = (cage_f[0] + lf.fy) / cp.mass;
+        d[5] = (cage_f[1] + lf.fz) / cp.mass;
+        let inv = T::one() / p.inner_race_mass;
+        for k in 0..3 {
+            d[6 + k] = b.inner[3 + k];
+            d[9 + k] = inner_f[k] * inv;
+        }
+        let inv = T::one() / p.housing_mass;
+        d[12] = b.housing[2];
+        d[13] = b.housing[3];
+        d[14] = (outer_f[0] - p.housing_damping * b.housing[2] - p.housing_stiffness * b.housing[0]) * inv;
+        d[15] = (outer_f[1] - p.housing_damping * b.housing[3] - p.housing_stiffness * b.housing[1]) * inv;
+        (d, lf)
+    }
+
     /// dy/dt at (t, y); fills `probe` when given.
     pub fn derivative(&self, t: T, y: &[T], dy: &mut [T], mut probe: Option<&mut Probe<T>>) {
         let p = &self.params;
@@ -392,39 +432,10 @@ impl<T: Real> Model<T> {
                 pr.balls[j] = out.probe;
             }
         }
-        let land_body = if cage::guided_by_outer(p) {
-            [b.housing[0], b.housing[1], b.housing[2], b.housing[3], T::zero()]
-        } else {
-            [b.inner[1], b.inner[2], b.inner[4], b.inner[5], p.shaft_speed]
-        };
-        let lf = cage::land(p, &b.cage, land_body);
-        if cage::guided_by_outer(p) {
-            outer_f[0] -= lf.fy;
-            outer_f[1] -= lf.fz;
-        } else {
-            inner_f[1] -= lf.fy;
-            inner_f[2] -= lf.fz;
-        }
-        let cp = &p.cage;
+        let (d, lf) = self.bodies_derivative(&b, inner_f, outer_f, cage_f);
         let c = l.cage();
-        dy[c] = b.cage.phi_dot;
-        dy[c + 1] = b.cage.vy;
-        dy[c + 2] = b.cage.vz;
-        dy[c + 3] = (cage_f[2] + lf.torque) / cp.polar_inertia;
-        dy[c + 4] = (cage_f[0] + lf.fy) / cp.mass;
-        dy[c + 5] = (cage_f[1] + lf.fz) / cp.mass;
-        let i = l.inner();
-        let inv = T::one() / p.inner_race_mass;
-        for k in 0..3 {
-            dy[i + k] = b.inner[3 + k];
-            dy[i + 3 + k] = inner_f[k] * inv;
-        }
+        dy[c..c + 16].copy_from_slice(&d);
         let h = l.housing();
-        let inv = T::one() / p.housing_mass;
-        dy[h] = b.housing[2];
-        dy[h + 1] = b.housing[3];
-        dy[h + 2] = (outer_f[0] - p.housing_damping * b.housing[2] - p.housing_stiffness * b.housing[0]) * inv;
-        dy[h + 3] = (outer_f[1] - p.housing_damping * b.housing[3] - p.housing_stiffness * b.housing[1]) * inv;
         if let Some(pr) = probe {
             pr.land_load = lf.load;
             pr.housing_acceleration = [dy[h + 2], dy[h + 3]];
