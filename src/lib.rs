@@ -8,6 +8,8 @@
 //! - [`model`]: equations of motion (contacts, traction, cage, defects);
 //! - [`quasistatic`]: the Jones–Harris equilibrium that starts a run;
 //! - [`integrate`]: fixed-step RK4 and adaptive RKF45;
+//! - [`gpu`]: the WGSL ensemble (layout shared with the shaders, device, kernels);
+//! - [`cpu`]: the shaders' f32 twins on the CPU;
 //! - [`sim`]: running a case and deriving BPFs from it;
 //! - [`signal`]: envelope analysis of vibration signals;
 //! - [`io`]: .npy, plots and other files;
@@ -16,6 +18,9 @@
 pub mod bearing;
 pub mod cli;
 pub mod config;
+pub mod cpu;
+pub mod ensemble;
+pub mod gpu;
 pub mod integrate;
 pub mod io;
 pub mod model;

@@ -18,6 +18,9 @@ pub struct Bodies<T> {
     /// Housing y, z, ẏ, ż.
     pub housing: [T; 4],
     pub time: T,
+    /// Angle the inner race has turned through: Ω_i t in f64; a compensated
+    /// state variable in the f32 ensemble (it turns an inner-race defect).
+    pub shaft_angle: T,
 }
 
 /// A contact lying over a defect, for impact detection and outputs.
@@ -107,7 +110,7 @@ struct Crossing<T> {
     j: usize,
     theta: T,
     theta_dot: T,
-    time: T,
+    shaft_angle: T,
     spall: Option<Vec3<T>>,
 }
 
@@ -163,6 +166,7 @@ impl<T: Real> Model<T> {
             inner: [i[0], i[1], i[2], i[3], i[4], i[5]],
             housing: [h[0], h[1], h[2], h[3]],
             time: t,
+            shaft_angle: self.params.shaft_speed * t,
         }
     }
 
@@ -205,7 +209,7 @@ impl<T: Real> Model<T> {
             let (dt, dr) = to_local(di[1], di[2], sin_t, cos_t);
             Vec3::new(di[0], dt, dr)
         }), [T::zero(); 4]);
-        let ctx = Crossing { j, theta, theta_dot, time: b.time, spall };
+        let ctx = Crossing { j, theta, theta_dot, shaft_angle: b.shaft_angle, spall };
         let (fi, pi) = self.race_contact(RaceKind::Inner, &motion, &inner, &ctx);
         let (fo, po) = self.race_contact(RaceKind::Outer, &motion, &outer, &ctx);
         let delta = wrap_angle(theta - b.cage.phi - T::c(j as f64) * p.pitch_angle);
@@ -287,7 +291,7 @@ impl<T: Real> Model<T> {
                     if inner_site != (kind == RaceKind::Inner) {
                         continue;
                     }
-                    let (theta_d, speed) = if inner_site { (d.angle + p.shaft_speed * cx.time, p.shaft_speed) } else { (d.angle, T::zero()) };
+                    let (theta_d, speed) = if inner_site { (d.angle + cx.shaft_angle, p.shaft_speed) } else { (d.angle, T::zero()) };
                     let rel = wrap_angle(theta_d - cx.theta);
                     // Cheap rejection before any trigonometry.
                     if rel.abs() * r_c > T::c(2.0) * d.half_width {

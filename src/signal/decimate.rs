@@ -68,6 +68,11 @@ impl Decimator {
         (self.taps.len() - 1) / 2
     }
 
+    /// The filter's taps (odd length, unit DC gain).
+    pub fn taps(&self) -> &[f64] {
+        &self.taps
+    }
+
     pub fn factor(&self) -> usize {
         self.factor
     }

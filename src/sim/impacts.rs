@@ -109,9 +109,16 @@ impl Tracker {
 
     /// Spacing statistics per defect, over impacts sorted in time.
     pub fn stats(&self, defects: usize) -> Vec<SpacingStats> {
+        spacing_stats(&self.impacts, defects)
+    }
+}
+
+/// Spacing statistics per defect of a list of impacts.
+pub fn spacing_stats(impacts: &[Impact], defects: usize) -> Vec<SpacingStats> {
+    {
         (0..defects)
             .filter_map(|d| {
-                let mut hits: Vec<&Impact> = self.impacts.iter().filter(|i| i.defect == d).collect();
+                let mut hits: Vec<&Impact> = impacts.iter().filter(|i| i.defect == d).collect();
                 if hits.len() < 3 {
                     return None;
                 }

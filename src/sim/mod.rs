@@ -10,7 +10,7 @@ mod summary;
 pub use check::{check_state, Divergence};
 pub use crossing::Crossing;
 pub use impacts::{Impact, SpacingStats};
-pub use summary::Summary;
+pub use summary::{Summary, WindowStats};
 
 use std::time::Instant;
 
@@ -234,10 +234,15 @@ pub fn run(case: &Case, mut progress: Option<Progress>) -> Result<Output, SimErr
         wall_seconds: wall,
         accepted: rkf.accepted,
         rejected: rkf.rejected,
+        housing_rms: (series.housing_acceleration_y.iter().chain(&series.housing_acceleration_z).map(|a| a * a).sum::<f64>()
+            / (2 * series.housing_acceleration_y.len()).max(1) as f64)
+            .sqrt(),
+        cage_speed_oscillation: summary::std(&series.cage_speed),
+        backend: "cpu-f64".into(),
     };
     let impact_stats = tracker.stats(params.defects.len());
     let crossing = capture.finish();
-    let mut summary = Summary::new(case, &qs, &series, &stats);
+    let mut summary = Summary::new(case, &qs, &stats);
     summary.impacts = impact_stats;
     summary.crossing = crossing.as_ref().map(summary::CrossingSummary::new);
     Ok(Output { summary, series, quasi_static: qs, impacts: tracker.impacts, crossing })

@@ -2,13 +2,13 @@
 
 use serde::Serialize;
 
-use super::Series;
 use crate::bearing::kinematics::KinematicFrequencies;
 use crate::bearing::Geometry;
 use crate::config::{Case, Integrator};
 use crate::quasistatic::Solution;
 
-pub(crate) struct WindowStats {
+/// What a run measured over its recorded window.
+pub struct WindowStats {
     pub orbit_speeds: Vec<f64>,
     pub cage_speed: f64,
     pub inner_angle: f64,
@@ -19,6 +19,12 @@ pub(crate) struct WindowStats {
     pub wall_seconds: f64,
     pub accepted: u64,
     pub rejected: u64,
+    /// RMS of the housing acceleration over both axes.
+    pub housing_rms: f64,
+    /// Standard deviation of the sampled cage speed (NaN when not sampled).
+    pub cage_speed_oscillation: f64,
+    /// e.g. "cpu-f64", "gpu-f32".
+    pub backend: String,
 }
 
 #[derive(Clone, Debug, Serialize)]
@@ -132,13 +138,13 @@ fn mean(v: &[f64]) -> f64 {
     v.iter().sum::<f64>() / v.len().max(1) as f64
 }
 
-fn std(v: &[f64]) -> f64 {
+pub(crate) fn std(v: &[f64]) -> f64 {
     let m = mean(v);
     (v.iter().map(|x| (x - m) * (x - m)).sum::<f64>() / v.len().max(1) as f64).sqrt()
 }
 
 impl Summary {
-    pub(crate) fn new(case: &Case, qs: &Solution, series: &Series, w: &WindowStats) -> Self {
+    pub fn new(case: &Case, qs: &Solution, w: &WindowStats) -> Self {
         let g = Geometry::from_config(&case.bearing).expect("validated");
         let kin = KinematicFrequencies::at_free_angle(&g, case.shaft_hz());
         let z = g.balls as f64;
@@ -146,9 +152,6 @@ impl Summary {
         let pure = g.pure_rolling_cage_speed(case.shaft_rad_s());
         let bpfo = z * orbit / std::f64::consts::TAU;
         let bpfi = z * (case.shaft_rad_s() - orbit) / std::f64::consts::TAU;
-        let rms = (series.housing_acceleration_y.iter().chain(&series.housing_acceleration_z).map(|a| a * a).sum::<f64>()
-            / (2 * series.housing_acceleration_y.len()).max(1) as f64)
-            .sqrt();
         let rkf = case.simulation.integrator == Integrator::Rkf45;
         Summary {
             preset: case.bearing.preset.clone(),
@@ -159,7 +162,7 @@ impl Summary {
             ball_orbit_speed_rad_s: orbit,
             ball_orbit_speed_spread_rad_s: std(&w.orbit_speeds),
             cage_speed_rad_s: w.cage_speed,
-            cage_speed_oscillation_rad_s: std(&series.cage_speed),
+            cage_speed_oscillation_rad_s: w.cage_speed_oscillation,
             pure_rolling_cage_speed_rad_s: pure,
             quasi_static_cage_speed_rad_s: qs.cage_speed_rad_s,
             skidding_percent: (orbit - pure) / pure * 100.0,
@@ -175,9 +178,9 @@ impl Summary {
             bsf_hz_kinematic: kin.bsf_hz,
             bpfo_relative_error_percent: (bpfo - kin.bpfo_hz) / kin.bpfo_hz * 100.0,
             bpfi_relative_error_percent: (bpfi - kin.bpfi_hz) / kin.bpfi_hz * 100.0,
-            housing_acceleration_rms_m_s2: rms,
+            housing_acceleration_rms_m_s2: w.housing_rms,
             integrator: if rkf { "rkf45".into() } else { "rk4".into() },
-            backend: "cpu-f64".into(),
+            backend: w.backend.clone(),
             step_s: case.simulation.step_s,
             settle_s: case.simulation.settle_s,
             duration_s: case.simulation.duration_s,

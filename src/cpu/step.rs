@@ -1,0 +1,314 @@
+//! Twin of `shaders/step.wgsl`: advances one variant by `run.steps` RK4
+//! steps in f32, exactly as a workgroup does — per-ball forces, reductions
+//! onto the bodies in ball order, Kahan-compensated state updates with the
+//! opaque one, wrapped angles with whole-turn counters, the polyphase FIR of
+//! the housing signal, sums at the output instants, and impact tracking.
+
+use crate::gpu::layout::{GpuBall, GpuBodies, GpuCrossing, GpuImpact, GpuParams, GpuRun, BALL_VARS, BODY_VARS};
+use crate::model::cage::CageMotion;
+use crate::model::dynamics::{BallProbe, Bodies, DefectProbe};
+use crate::model::state::{ball, BALL_STRIDE};
+use crate::model::Model;
+
+pub const PI: f32 = std::f32::consts::PI;
+/// 2π as hi + lo: hi is the f32 nearest 2π, lo what it misses.
+pub const TWO_PI_HI: f32 = std::f32::consts::TAU;
+pub const TWO_PI_LO: f32 = (std::f64::consts::TAU - std::f32::consts::TAU as f64) as f32;
+
+/// Kahan's compensated y += incr, c holding the error (true value y − c).
+/// `one` must be 1.0 known only at run time: the shader needs it so that the
+/// compiler cannot simplify (t − y) − corr to zero; the twin keeps the form.
+#[inline(always)]
+pub fn kahan_add(y: &mut f32, c: &mut f32, incr: f32, one: f32) {
+    let corr = incr - *c;
+    let t = *y + corr;
+    *c = ((t - *y) * one) - corr;
+    *y = t;
+}
+
+/// Wraps an angle held as (y, c) into [−π, π), counting whole turns.
+#[inline(always)]
+pub fn wrap_turns(y: &mut f32, c: &mut f32, turns: &mut i32) {
+    // Exact by Sterbenz's lemma near ±π; 2π's f32 error goes to the compensation.
+    if *y >= PI {
+        *y -= TWO_PI_HI;
+        *c += TWO_PI_LO;
+        *turns += 1;
+    } else if *y < -PI {
+        *y += TWO_PI_HI;
+        *c -= TWO_PI_LO;
+        *turns -= 1;
+    }
+}
+
+/// One variant's persistent state between dispatches.
+#[derive(Clone, Debug)]
+pub struct VariantState {
+    pub balls: Vec<GpuBall>,
+    pub bodies: GpuBodies,
+    /// FIR accumulators, slot-major: [slot][channel].
+    pub fir: Vec<f32>,
+}
+
+fn bodies_of(y: &[f32; BODY_VARS], time: f32) -> Bodies<f32> {
+    Bodies {
+        cage: CageMotion { phi: y[0], y: y[1], z: y[2], phi_dot: y[3], vy: y[4], vz: y[5] },
+        inner: [y[6], y[7], y[8], y[9], y[10], y[11]],
+        housing: [y[12], y[13], y[14], y[15]],
+        time,
+        shaft_angle: y[16],
+    }
+}
+
+/// What the host gets back from a dispatch of one variant.
+#[derive(Default)]
+pub struct Emitted {
+    /// (output index, [a_y, a_z]).
+    pub samples: Vec<(u32, [f32; 2])>,
+    pub impacts: Vec<GpuImpact>,
+}
+
+/// Divergence check (the twin of `sim::check_state`): the first variable
+/// out of range, as `fail_var`'s code.
+fn check(p: &GpuParams, balls: &[GpuBall], b: &GpuBodies) -> Option<u32> {
+    let d = 2.0 * p.ball_radius;
+    let omega = p.shaft_speed.abs().max(1.0);
+    for (j, bl) in balls.iter().enumerate() {
+        for (k, v) in bl.y.iter().enumerate() {
+            let lim = match k {
+                ball::X | ball::DR => 0.5 * d,
+                ball::THETA => 4.0,
+                ball::THETA_DOT => 4.0 * omega,
+                ball::WX | ball::WT | ball::WR => 100.0 * omega,
+                _ => 2.0,
+            };
+            if !(v.abs() <= lim) {
+                return Some((j * 16 + k) as u32);
+            }
+        }
+    }
+    for (k, v) in b.y.iter().enumerate() {
+        let lim = match k {
+            1 | 2 | 12 | 13 => d,
+            6..=8 => 0.5 * d,
+            0 | 16 => 4.0,
+            _ => f32::MAX,
+        };
+        if !(v.abs() <= lim) {
+            return Some(1024 + k as u32);
+        }
+    }
+    None
+}
+
+/// Advances `st` by `run.steps` steps from global step `run.first_step`.
+pub fn advance(p: &GpuParams, model: &Model<f32>, run: &GpuRun, taps: &[f32], st: &mut VariantState, out: &mut Emitted) {
+    let z = p.balls as usize;
+    let h = run.step_s;
+    let one = run.one;
+    let b = &mut st.bodies;
+    let mut probe = vec![BallProbe::<f32>::default(); z];
+    for i in 0..run.steps {
+        if b.status != 0 {
+            return;
+        }
+        let n = run.first_step + i;
+        // ---- RK4 stages
+        let mut ys: Vec<[f32; BALL_VARS]> = st.balls.iter().map(|bl| bl.y).collect();
+        let mut yb = b.y;
+        let mut acc = vec![[0f32; BALL_VARS]; z];
+        let mut accb = [0f32; BODY_VARS];
+        let mut k0_body = [0f32; 16];
+        for stage in 0..4 {
+            let (a_next, w) = match stage {
+                0 => (0.5, 1.0),
+                1 => (0.5, 2.0),
+                2 => (1.0, 2.0),
+                _ => (0.0, 1.0),
+            };
+            let time = (n as f32 + [0.0, 0.5, 0.5, 1.0][stage]) * h;
+            let bodies = bodies_of(&yb, time);
+            let mut inner_f = [p.load_x, p.load_y, p.load_z];
+            let mut outer_f = [0f32; 2];
+            let mut cage_f = [0f32; 3];
+            let mut kball = vec![[0f32; BALL_VARS]; z];
+            for j in 0..z {
+                let q = model.params.ball_slot[j].map(|_| &ys[j][9..13]);
+                let o = model.ball(j, &ys[j][..BALL_STRIDE], q, &bodies);
+                kball[j][..BALL_STRIDE].copy_from_slice(&o.derivative);
+                kball[j][9..13].copy_from_slice(&o.orientation_derivative);
+                for k in 0..3 {
+                    inner_f[k] += o.inner_reaction[k];
+                    cage_f[k] += o.cage_reaction[k];
+                }
+                outer_f[0] += o.outer_reaction[0];
+                outer_f[1] += o.outer_reaction[1];
+                if stage == 0 {
+                    probe[j] = o.probe;
+                }
+            }
+            let (kb, _) = model.bodies_derivative(&bodies, inner_f, outer_f, cage_f);
+            if stage == 0 {
+                k0_body = kb;
+            }
+            for j in 0..z {
+                for v in 0..BALL_VARS {
+                    acc[j][v] += w * kball[j][v];
+                    ys[j][v] = st.balls[j].y[v] + a_next * h * kball[j][v];
+                }
+            }
+            for v in 0..16 {
+                accb[v] += w * kb[v];
+                yb[v] = b.y[v] + a_next * h * kb[v];
+            }
+            yb[16] = b.y[16] + a_next * (p.shaft_step_hi + p.shaft_step_lo);
+        }
+        // ---- compensated update and wrapping
+        let sixth = h / 6.0;
+        for j in 0..z {
+            let bl = &mut st.balls[j];
+            for v in 0..BALL_VARS {
+                kahan_add(&mut bl.y[v], &mut bl.c[v], sixth * acc[j][v], one);
+            }
+            let (mut th, mut c) = (bl.y[ball::THETA], bl.c[ball::THETA]);
+            wrap_turns(&mut th, &mut c, &mut bl.turns);
+            bl.y[ball::THETA] = th;
+            bl.c[ball::THETA] = c;
+        }
+        for v in 0..16 {
+            kahan_add(&mut b.y[v], &mut b.c[v], sixth * accb[v], one);
+        }
+        // The shaft turns by exactly Ω h (hi + lo) each step.
+        kahan_add(&mut b.y[16], &mut b.c[16], p.shaft_step_hi, one);
+        kahan_add(&mut b.y[16], &mut b.c[16], p.shaft_step_lo, one);
+        let mut dummy = 0;
+        let (mut ph, mut pc) = (b.y[16], b.c[16]);
+        wrap_turns(&mut ph, &mut pc, &mut dummy);
+        b.y[16] = ph;
+        b.c[16] = pc;
+        let (mut ph, mut pc) = (b.y[0], b.c[0]);
+        wrap_turns(&mut ph, &mut pc, &mut b.cage_turns);
+        b.y[0] = ph;
+        b.c[0] = pc;
+        if let Some(var) = check(p, &st.balls, b) {
+            b.status = 1;
+            b.fail_step = n + 1;
+            b.fail_var = var;
+            return;
+        }
+        // ---- housing signal through the polyphase FIR
+        let x = [k0_body[14], k0_body[15]];
+        // Input index n + H − settle; a settling time shorter than H is padded
+        // with the first sample, as `signal::decimate` does.
+        let iv = n as i64 + run.half_length as i64 - run.settle_steps as i64;
+        if iv >= 0 {
+            let from = if n == 0 { 0 } else { iv };
+            for v in from..=iv {
+                fir_push(v as u32, x, run, taps, &mut st.fir, &mut out.samples, &mut b.acc_sq);
+            }
+        }
+        // ---- sums at the output instants
+        if n >= run.settle_steps && n < run.end_window && (n - run.settle_steps) % run.decimation == 0 {
+            for j in 0..z {
+                let bl = &mut st.balls[j];
+                let pr = &probe[j];
+                for (k, v) in [pr.inner_angle, pr.outer_angle, pr.inner_load, pr.outer_load].into_iter().enumerate() {
+                    kahan_add(&mut bl.sums[k], &mut bl.sums_c[k], v, one);
+                }
+            }
+            b.instants += 1;
+        }
+        // ---- impacts
+        if n >= run.settle_steps && n <= run.end_window {
+            for j in 0..z {
+                for (k, dp) in [probe[j].inner_defect, probe[j].outer_defect].into_iter().enumerate() {
+                    if let Some(imp) = track(&mut st.balls[j].crossing[k], &dp, n, run.settle_steps) {
+                        if b.impacts < run.impact_capacity {
+                            out.impacts.push(GpuImpact { ball: j as u32, race: k as u32, ..imp });
+                            b.impacts += 1;
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// One input of the polyphase decimator: output n collects taps
+/// i_v − n·M ∈ [0, L) and lives in slot n mod K.
+pub fn fir_push(iv: u32, x: [f32; 2], run: &GpuRun, taps: &[f32], fir: &mut [f32], samples: &mut Vec<(u32, [f32; 2])>, acc_sq: &mut [f32; 2]) {
+    let m = run.decimation;
+    let k = run.slots;
+    let len = taps.len() as u32;
+    let n_max = iv / m;
+    for slot in 0..k {
+        let r = (n_max % k + k - slot) % k;
+        if r > n_max {
+            continue;
+        }
+        let n = n_max - r;
+        let tap = iv - n * m;
+        if tap >= len || n >= run.n_out {
+            continue;
+        }
+        let s = slot as usize * 2;
+        fir[s] += taps[tap as usize] * x[0];
+        fir[s + 1] += taps[tap as usize] * x[1];
+        if tap == len - 1 {
+            samples.push((n, [fir[s], fir[s + 1]]));
+            acc_sq[0] += fir[s] * fir[s];
+            acc_sq[1] += fir[s + 1] * fir[s + 1];
+            fir[s] = 0.0;
+            fir[s + 1] = 0.0;
+        }
+    }
+}
+
+/// A contact's passage through pits; returns an impact when one closes.
+pub fn track(cr: &mut GpuCrossing, dp: &DefectProbe<f32>, n: u32, settle: u32) -> Option<GpuImpact> {
+    let mut closed = None;
+    if cr.defect >= 0 && dp.defect != cr.defect {
+        if cr.impact_step != u32::MAX && (cr.impact_step as f32 - 1.0 + cr.impact_frac) >= settle as f32 {
+            closed = Some(GpuImpact {
+                step: cr.impact_step,
+                frac: cr.impact_frac,
+                defect: cr.defect as u32,
+                peak: cr.peak,
+                peak_step: cr.peak_step,
+                entry_step: cr.entry_step,
+                progress: cr.progress,
+                ..Default::default()
+            });
+        }
+        *cr = GpuCrossing { defect: -1, ..Default::default() };
+    }
+    if dp.defect >= 0 {
+        if cr.defect < 0 {
+            *cr = GpuCrossing {
+                defect: dp.defect,
+                entry_step: n,
+                impact_step: u32::MAX,
+                peak_step: n,
+                last_overlap: dp.exit_overlap,
+                impact_frac: 0.0,
+                progress: 0.0,
+                peak: 0.0,
+            };
+        } else if cr.impact_step == u32::MAX && cr.last_overlap <= 0.0 && dp.exit_overlap > 0.0 {
+            cr.impact_frac = -cr.last_overlap / (dp.exit_overlap - cr.last_overlap);
+            cr.impact_step = n;
+            cr.progress = dp.progress;
+        }
+        cr.last_overlap = dp.exit_overlap;
+        if dp.exit_load > cr.peak {
+            cr.peak = dp.exit_load;
+            cr.peak_step = n;
+        }
+    }
+    closed
+}
+
+/// A fresh crossing record: no pit.
+pub fn idle_crossing() -> GpuCrossing {
+    GpuCrossing { defect: -1, impact_step: u32::MAX, ..Default::default() }
+}

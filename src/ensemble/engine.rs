@@ -1,0 +1,134 @@
+//! What runs an ensemble's dispatches: the WGSL kernels on a wgpu device,
+//! or their CPU twin. Both take the same buffers and give back the same
+//! segments, so the driver does not care which.
+
+use std::collections::VecDeque;
+use std::ops::Range;
+
+use rayon::prelude::*;
+
+use super::plan::Plan;
+use crate::cpu::step::{advance, Emitted, VariantState};
+use crate::gpu::layout::{GpuImpact, GpuParams};
+use crate::model::Model;
+
+/// What one dispatch produced for every variant of the chunk.
+pub struct Segment {
+    pub steps: Range<u32>,
+    /// Output samples completed in this segment.
+    pub outputs: Range<u32>,
+    /// Per variant: [a_y, a_z] for each output sample of `outputs`.
+    pub samples: Vec<Vec<[f32; 2]>>,
+    pub impacts: Vec<Vec<GpuImpact>>,
+    /// The state after the segment, when asked for.
+    pub snapshot: Option<Vec<VariantState>>,
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum EngineError {
+    #[error("GPU device lost or failed: {0}")]
+    Device(String),
+    #[error("{0}")]
+    Setup(String),
+}
+
+pub trait Engine {
+    /// "gpu", "lavapipe" (a CPU Vulkan device) or "cpu-f32".
+    fn backend(&self) -> String;
+    /// The adapter or processor, in words.
+    fn adapter(&self) -> String;
+    /// Largest number of variants one chunk may hold.
+    fn max_variants(&self) -> usize;
+    /// Steps per dispatch (bounded so that no driver watchdog fires).
+    fn max_steps(&self) -> u32;
+    fn load(&mut self, params: &[GpuParams], states: &[VariantState], plan: &Plan) -> Result<(), EngineError>;
+    fn set_params(&mut self, params: &[GpuParams]) -> Result<(), EngineError>;
+    /// Queues a dispatch; results come back in order from `collect`.
+    fn submit(&mut self, steps: Range<u32>, snapshot: bool) -> Result<(), EngineError>;
+    fn collect(&mut self) -> Result<Segment, EngineError>;
+    fn pending(&self) -> usize;
+}
+
+/// The CPU twin of the kernels (f32, `src/cpu/step.rs`), variants in parallel.
+pub struct CpuTwin {
+    plan: Option<Plan>,
+    params: Vec<GpuParams>,
+    models: Vec<Model<f32>>,
+    states: Vec<VariantState>,
+    queue: VecDeque<Segment>,
+    lanes: u32,
+}
+
+impl CpuTwin {
+    pub fn new() -> Self {
+        Self { plan: None, params: Vec::new(), models: Vec::new(), states: Vec::new(), queue: VecDeque::new(), lanes: 0 }
+    }
+}
+
+impl Default for CpuTwin {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl Engine for CpuTwin {
+    fn backend(&self) -> String {
+        "cpu-f32".into()
+    }
+    fn adapter(&self) -> String {
+        format!("CPU twin of the WGSL kernels, {} threads", rayon::current_num_threads())
+    }
+    fn max_variants(&self) -> usize {
+        usize::MAX
+    }
+    fn max_steps(&self) -> u32 {
+        4096
+    }
+    fn load(&mut self, params: &[GpuParams], states: &[VariantState], plan: &Plan) -> Result<(), EngineError> {
+        self.plan = Some(plan.clone());
+        self.set_params(params)?;
+        self.states = states.to_vec();
+        self.lanes = params.iter().map(|p| p.balls).max().unwrap_or(1).next_power_of_two();
+        Ok(())
+    }
+    fn set_params(&mut self, params: &[GpuParams]) -> Result<(), EngineError> {
+        self.params = params.to_vec();
+        self.models = params.iter().map(|g| Model::new(crate::gpu::layout::params_from_gpu(g))).collect();
+        Ok(())
+    }
+    fn submit(&mut self, steps: Range<u32>, snapshot: bool) -> Result<(), EngineError> {
+        let plan = self.plan.as_ref().expect("loaded");
+        let run = plan.run(&steps, self.params.len() as u32, self.lanes, 0);
+        let outputs = plan.outputs_in(&steps);
+        let results: Vec<Emitted> = self
+            .states
+            .par_iter_mut()
+            .zip(self.params.par_iter().zip(self.models.par_iter()))
+            .map(|(st, (p, m))| {
+                let mut e = Emitted::default();
+                st.bodies.impacts = 0;
+                advance(p, m, &run, &plan.taps, st, &mut e);
+                e
+            })
+            .collect();
+        let n_out = (outputs.end - outputs.start) as usize;
+        let mut samples = Vec::with_capacity(results.len());
+        let mut impacts = Vec::with_capacity(results.len());
+        for e in results {
+            let mut s = vec![[0f32; 2]; n_out];
+            for (n, v) in e.samples {
+                s[(n - outputs.start) as usize] = v;
+            }
+            samples.push(s);
+            impacts.push(e.impacts);
+        }
+        self.queue.push_back(Segment { steps, outputs, samples, impacts, snapshot: snapshot.then(|| self.states.clone()) });
+        Ok(())
+    }
+    fn collect(&mut self) -> Result<Segment, EngineError> {
+        self.queue.pop_front().ok_or_else(|| EngineError::Setup("nothing submitted".into()))
+    }
+    fn pending(&self) -> usize {
+        self.queue.len()
+    }
+}
