@@ -18,7 +18,8 @@ pub fn sums(tiny: f32, terms: u32, one: f32) -> (f32, f32) {
 
 /// The inputs the self-test uses, and the exact answer.
 pub const TINY: f32 = 2.0e-8;
-pub const TERMS: u32 = 100_000;
+/// Below lavapipe's limit of 65535 loop iterations per invocation.
+pub const TERMS: u32 = 50_000;
 pub fn exact() -> f64 {
     1.0 + TINY as f64 * TERMS as f64
 }

@@ -22,7 +22,7 @@ pub const TWO_PI_LO: f32 = (std::f64::consts::TAU - std::f32::consts::TAU as f64
 pub fn kahan_add(y: &mut f32, c: &mut f32, incr: f32, one: f32) {
     let corr = incr - *c;
     let t = *y + corr;
-    *c = ((t - *y) * one) - corr;
+    *c = (t * one - *y) - corr;
     *y = t;
 }
 
@@ -204,7 +204,7 @@ pub fn advance(p: &GpuParams, model: &Model<f32>, run: &GpuRun, taps: &[f32], st
         if iv >= 0 {
             let from = if n == 0 { 0 } else { iv };
             for v in from..=iv {
-                fir_push(v as u32, x, run, taps, &mut st.fir, &mut out.samples, &mut b.acc_sq);
+                fir_push(v as u32, x, run, taps, &mut st.fir, &mut out.samples);
             }
         }
         // ---- sums at the output instants
@@ -236,7 +236,7 @@ pub fn advance(p: &GpuParams, model: &Model<f32>, run: &GpuRun, taps: &[f32], st
 
 /// One input of the polyphase decimator: output n collects taps
 /// i_v − n·M ∈ [0, L) and lives in slot n mod K.
-pub fn fir_push(iv: u32, x: [f32; 2], run: &GpuRun, taps: &[f32], fir: &mut [f32], samples: &mut Vec<(u32, [f32; 2])>, acc_sq: &mut [f32; 2]) {
+pub fn fir_push(iv: u32, x: [f32; 2], run: &GpuRun, taps: &[f32], fir: &mut [f32], samples: &mut Vec<(u32, [f32; 2])>) {
     let m = run.decimation;
     let k = run.slots;
     let len = taps.len() as u32;
@@ -256,8 +256,6 @@ pub fn fir_push(iv: u32, x: [f32; 2], run: &GpuRun, taps: &[f32], fir: &mut [f32
         fir[s + 1] += taps[tap as usize] * x[1];
         if tap == len - 1 {
             samples.push((n, [fir[s], fir[s + 1]]));
-            acc_sq[0] += fir[s] * fir[s];
-            acc_sq[1] += fir[s + 1] * fir[s + 1];
             fir[s] = 0.0;
             fir[s + 1] = 0.0;
         }

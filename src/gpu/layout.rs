@@ -42,11 +42,11 @@ pub struct GpuDefect {
     pub site: u32,
     pub ball: u32,
     pub point_mass: u32,
-    pub pad0: u32,
+    pub pad_a: u32,
     pub half_width: f32,
     pub depth: f32,
     pub angle: f32,
-    pub pad1: f32,
+    pub pad_b: f32,
     pub body_direction: [f32; 4],
 }
 
@@ -78,9 +78,9 @@ pub struct GpuParams {
     /// 0 outer land, 1 inner land.
     pub guidance: u32,
     pub defects: u32,
-    pub pad0: u32,
-    pub pad1: u32,
-    pub pad2: u32,
+    pub pad_a: u32,
+    pub pad_b: u32,
+    pub pad_c: u32,
     pub pitch_radius: f32,
     pub ball_radius: f32,
     pub ball_mass: f32,
@@ -156,8 +156,10 @@ pub struct GpuBodies {
     pub impacts: u32,
     /// Output instants summed into the balls' `sums`.
     pub instants: u32,
-    /// Σ a_y², Σ a_z² of the decimated housing signal (for the RMS).
-    pub acc_sq: [f32; 2],
+    /// Steps the kernel took in its last dispatch: a device that cuts long
+    /// loops short (lavapipe's loop limiter) is caught by the host.
+    pub steps_done: u32,
+    pub pad_b: u32,
 }
 
 /// One impact of a ball with a defect's exit edge.
@@ -175,9 +177,9 @@ pub struct GpuImpact {
     pub peak_step: u32,
     pub entry_step: u32,
     pub progress: f32,
-    pub pad0: u32,
-    pub pad1: u32,
-    pub pad2: u32,
+    pub pad_a: u32,
+    pub pad_b: u32,
+    pub pad_c: u32,
 }
 
 /// Run controls shared by every variant of a dispatch (a uniform buffer).
@@ -264,11 +266,11 @@ pub fn gpu_params(p: &Params<f64>, step_s: f64) -> Result<GpuParams, String> {
             site,
             ball,
             point_mass: d.point_mass as u32,
-            pad0: 0,
+            pad_a: 0,
             half_width: d.half_width as f32,
             depth: d.depth as f32,
             angle: d.angle as f32,
-            pad1: 0.0,
+            pad_b: 0.0,
             body_direction: [d.body_direction[0] as f32, d.body_direction[1] as f32, d.body_direction[2] as f32, 0.0],
         };
     }
@@ -280,9 +282,9 @@ pub fn gpu_params(p: &Params<f64>, step_s: f64) -> Result<GpuParams, String> {
         traction_kind: kind,
         guidance: if p.cage.guidance == Guidance::Outer { 0 } else { 1 },
         defects: p.defects.len() as u32,
-        pad0: 0,
-        pad1: 0,
-        pad2: 0,
+        pad_a: 0,
+        pad_b: 0,
+        pad_c: 0,
         pitch_radius: p.pitch_radius as f32,
         ball_radius: p.ball_radius as f32,
         ball_mass: p.ball_mass as f32,

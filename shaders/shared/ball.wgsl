@@ -1,0 +1,256 @@
+// Twin of src/model/dynamics.rs: the forces on one ball and their
+// reactions (one invocation's work), and the bodies' equations (one lane's).
+#define_import_path ballpass::ball
+
+#import ballpass::bindings::{params, VID}
+#import ballpass::layout::GpuRace
+#import ballpass::math::{sin_cos, to_local, to_inertial, rotate, wrap_angle, atan2_acc}
+#import ballpass::contact::{BallMotion, RaceMotion, ContactForce, geometry, force, pitted_force}
+#import ballpass::cage::{CageMotion, pocket, land}
+#import ballpass::defect::pit_contacts
+
+struct Bodies {
+    cage: CageMotion,
+    inner_disp: vec3<f32>,
+    inner_vel: vec3<f32>,
+    // housing y, z, ẏ, ż
+    housing: vec4<f32>,
+    shaft_angle: f32,
+}
+
+struct DefectProbe {
+    defect: i32,
+    progress: f32,
+    entry_load: f32,
+    exit_load: f32,
+    bottom_load: f32,
+    exit_overlap: f32,
+}
+
+struct BallOutput {
+    d: array<f32, 13>,
+    inner_reaction: vec3<f32>,
+    outer_reaction: vec2<f32>,
+    cage_reaction: vec3<f32>,
+    inner_load: f32,
+    outer_load: f32,
+    inner_angle: f32,
+    outer_angle: f32,
+    inner_defect: DefectProbe,
+    outer_defect: DefectProbe,
+}
+
+struct RaceContact {
+    f: ContactForce,
+    probe: DefectProbe,
+}
+
+fn no_probe() -> DefectProbe {
+    return DefectProbe(-1, 0.0, 0.0, 0.0, 0.0, 0.0);
+}
+
+// The spall on ball j, if any: the index of its defect, or −1.
+fn spall_of(j: u32) -> i32 {
+    for (var i = 0u; i < params[VID].defects; i++) {
+        if params[VID].defect[i].site == 3u && params[VID].defect[i].ball == j {
+            return i32(i);
+        }
+    }
+    return -1;
+}
+
+fn race_contact(inner: bool, ball: BallMotion, rm: RaceMotion, j: u32, theta: f32, theta_dot: f32, shaft_angle: f32, spall: vec3<f32>, has_spall: bool) -> RaceContact {
+    var race: GpuRace;
+    if inner {
+        race = params[VID].inner;
+    } else {
+        race = params[VID].outer;
+    }
+    let g = geometry(race, ball, rm);
+    if g.deflection <= 0.0 || params[VID].defects == 0u {
+        return RaceContact(force(race, ball, rm, g), no_probe());
+    }
+    let concave = !inner;
+    let r_b = params[VID].ball_radius;
+    let cos_a = abs(g.normal.z);
+    let r_c = g.centre_offset.z + (r_b - g.deflection) * g.normal.z;
+    let r_race = r_c / cos_a;
+    let e_t = vec3<f32>(0.0, 1.0, 0.0);
+    let tangent = normalize(e_t - g.normal * g.normal.y);
+    for (var i = 0u; i < params[VID].defects; i++) {
+        let d = params[VID].defect[i];
+        var centre = 0.0;
+        var half = 0.0;
+        var rate = 0.0;
+        var on_ball = false;
+        if d.site == 1u || d.site == 2u {
+            let inner_site = d.site == 2u;
+            if inner_site != inner {
+                continue;
+            }
+            var theta_d = d.angle;
+            var speed = 0.0;
+            if inner_site {
+                theta_d = d.angle + shaft_angle;
+                speed = params[VID].shaft_speed;
+            }
+            let rel = wrap_angle(theta_d - theta);
+            if abs(rel) * r_c > 2.0 * d.half_width {
+                continue;
+            }
+            centre = rel * cos_a;
+            half = d.half_width / r_race;
+            rate = (speed - theta_dot) * cos_a;
+        } else if d.site == 3u {
+            if d.ball != j || !has_spall {
+                continue;
+            }
+            let binormal = cross(g.normal, tangent);
+            let dn = dot(spall, g.normal);
+            let dt = dot(spall, tangent);
+            let db = dot(spall, binormal);
+            half = d.half_width / r_b;
+            if dn <= 0.0 || abs(db) > sin_cos(half).x {
+                continue;
+            }
+            let rel_omega = ball.omega + vec3<f32>(theta_dot, 0.0, 0.0);
+            centre = atan2_acc(dt, dn);
+            rate = dot(rel_omega, binormal);
+            on_ball = true;
+        } else {
+            continue;
+        }
+        let pit = pit_contacts(on_ball, concave, g.deflection, r_b, r_race, centre, half, d.depth, d.point_mass != 0u);
+        if !pit.inside {
+            continue;
+        }
+        let pf = pitted_force(race, ball, rm, g, pit, tangent, rate);
+        let exit_high = rate < 0.0;
+        var probe: DefectProbe;
+        probe.defect = i32(i);
+        if exit_high {
+            probe.progress = -centre / half;
+            probe.entry_load = pf.low;
+            probe.exit_load = pf.high;
+            probe.exit_overlap = pit.high_overlap;
+        } else {
+            probe.progress = centre / half;
+            probe.entry_load = pf.high;
+            probe.exit_load = pf.low;
+            probe.exit_overlap = pit.low_overlap;
+        }
+        probe.bottom_load = pf.bottom;
+        return RaceContact(pf.f, probe);
+    }
+    return RaceContact(force(race, ball, rm, g), no_probe());
+}
+
+fn ball_forces(j: u32, s: array<f32, 13>, has_spall: bool, b: Bodies) -> BallOutput {
+    let theta = s[2];
+    let theta_dot = s[5];
+    let r = params[VID].pitch_radius + s[1];
+    let sc = sin_cos(theta);
+    let sin_t = sc.x;
+    let cos_t = sc.y;
+    var motion: BallMotion;
+    motion.x = s[0];
+    motion.dr = s[1];
+    motion.velocity = vec3<f32>(s[3], r * theta_dot, s[4]);
+    motion.omega = vec3<f32>(s[6], s[7], s[8]);
+    let il = to_local(b.inner_disp.y, b.inner_disp.z, sc);
+    let ivl = to_local(b.inner_vel.y, b.inner_vel.z, sc);
+    let inner = RaceMotion(vec3<f32>(b.inner_disp.x, il.x, il.y), vec3<f32>(b.inner_vel.x, ivl.x, ivl.y), params[VID].shaft_speed);
+    let ol = to_local(b.housing.x, b.housing.y, sc);
+    let ovl = to_local(b.housing.z, b.housing.w, sc);
+    let outer = RaceMotion(vec3<f32>(0.0, ol.x, ol.y), vec3<f32>(0.0, ovl.x, ovl.y), 0.0);
+    var spall = vec3<f32>(0.0);
+    if has_spall {
+        let q = vec4<f32>(s[9], s[10], s[11], s[12]);
+        let qn = q / sqrt(dot(q, q));
+        let k = spall_of(j);
+        let bd = params[VID].defect[k].body_direction;
+        let di = rotate(qn, vec3<f32>(bd[0], bd[1], bd[2]));
+        let dl = to_local(di.y, di.z, sc);
+        spall = vec3<f32>(di.x, dl.x, dl.y);
+    }
+    let ci = race_contact(true, motion, inner, j, theta, theta_dot, b.shaft_angle, spall, has_spall);
+    let co = race_contact(false, motion, outer, j, theta, theta_dot, b.shaft_angle, spall, has_spall);
+    let delta = wrap_angle(theta - b.cage.phi - f32(j) * params[VID].pitch_angle);
+    let fp = pocket(motion, b.cage, delta, sin_t, cos_t);
+    let f = ci.f.force + co.f.force + fp.force;
+    let m = ci.f.moment + co.f.moment + fp.moment;
+    let inv_m = 1.0 / params[VID].ball_mass;
+    let inv_i = 1.0 / params[VID].ball_inertia;
+    let vr = s[4];
+    var out: BallOutput;
+    out.d[0] = s[3];
+    out.d[1] = vr;
+    out.d[2] = theta_dot;
+    out.d[3] = f.x * inv_m;
+    out.d[4] = f.z * inv_m + r * theta_dot * theta_dot;
+    out.d[5] = (f.y * inv_m - 2.0 * vr * theta_dot) / r;
+    out.d[6] = m.x * inv_i;
+    out.d[7] = m.y * inv_i - theta_dot * s[8];
+    out.d[8] = m.z * inv_i + theta_dot * s[7];
+    if has_spall {
+        let wi = to_inertial(motion.omega, sc);
+        let w = vec3<f32>(motion.omega.x, wi.x, wi.y);
+        let v = vec3<f32>(s[10], s[11], s[12]);
+        let vd = (w * s[9] + cross(w, v)) * 0.5;
+        out.d[9] = -dot(w, v) * 0.5;
+        out.d[10] = vd.x;
+        out.d[11] = vd.y;
+        out.d[12] = vd.z;
+    }
+    let i_yz = to_inertial(ci.f.force, sc);
+    let o_yz = to_inertial(co.f.force, sc);
+    let p_yz = to_inertial(fp.force, sc);
+    out.inner_reaction = vec3<f32>(-ci.f.force.x, -i_yz.x, -i_yz.y);
+    out.outer_reaction = vec2<f32>(-o_yz.x, -o_yz.y);
+    out.cage_reaction = vec3<f32>(-p_yz.x, -p_yz.y, fp.cage_torque);
+    out.inner_load = ci.f.load;
+    out.outer_load = co.f.load;
+    out.inner_angle = ci.f.angle;
+    out.outer_angle = co.f.angle;
+    out.inner_defect = ci.probe;
+    out.outer_defect = co.probe;
+    return out;
+}
+
+// Cage (6), inner race (6), housing (4) derivatives from the reactions;
+// inner_f holds the applied load already.
+fn bodies_derivative(b: Bodies, inner_in: vec3<f32>, outer_in: vec2<f32>, cage_f: vec3<f32>) -> array<f32, 16> {
+    var inner_f = inner_in;
+    var outer_f = outer_in;
+    let outer_guided = params[VID].guidance == 0u;
+    var lf: ballpass::cage::LandForce;
+    if outer_guided {
+        lf = land(b.cage, b.housing.x, b.housing.y, b.housing.z, b.housing.w, 0.0);
+        outer_f = outer_f - vec2<f32>(lf.fy, lf.fz);
+    } else {
+        lf = land(b.cage, b.inner_disp.y, b.inner_disp.z, b.inner_vel.y, b.inner_vel.z, params[VID].shaft_speed);
+        inner_f.y -= lf.fy;
+        inner_f.z -= lf.fz;
+    }
+    let cp = params[VID].cage;
+    var d: array<f32, 16>;
+    d[0] = b.cage.phi_dot;
+    d[1] = b.cage.vy;
+    d[2] = b.cage.vz;
+    d[3] = (cage_f.z + lf.torque) / cp.polar_inertia;
+    d[4] = (cage_f.x + lf.fy) / cp.mass;
+    d[5] = (cage_f.y + lf.fz) / cp.mass;
+    let inv = 1.0 / params[VID].inner_race_mass;
+    d[6] = b.inner_vel.x;
+    d[7] = b.inner_vel.y;
+    d[8] = b.inner_vel.z;
+    d[9] = inner_f.x * inv;
+    d[10] = inner_f.y * inv;
+    d[11] = inner_f.z * inv;
+    let inv_h = 1.0 / params[VID].housing_mass;
+    d[12] = b.housing.z;
+    d[13] = b.housing.w;
+    d[14] = (outer_f.x - params[VID].housing_damping * b.housing.z - params[VID].housing_stiffness * b.housing.x) * inv_h;
+    d[15] = (outer_f.y - params[VID].housing_damping * b.housing.w - params[VID].housing_stiffness * b.housing.y) * inv_h;
+    return d;
+}

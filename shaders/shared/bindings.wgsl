@@ -1,0 +1,16 @@
+// The step kernel's buffers (the host binds them in src/gpu/kernel.rs).
+#define_import_path ballpass::bindings
+
+#import ballpass::layout::{GpuParams, GpuBall, GpuBodies, GpuImpact, GpuRun}
+
+@group(0) @binding(0) var<uniform> run: GpuRun;
+@group(0) @binding(1) var<storage, read> params: array<GpuParams>;
+@group(0) @binding(2) var<storage, read> taps: array<f32>;
+@group(0) @binding(3) var<storage, read_write> balls: array<GpuBall>;
+@group(0) @binding(4) var<storage, read_write> bodies: array<GpuBodies>;
+@group(0) @binding(5) var<storage, read_write> fir: array<vec2<f32>>;
+@group(0) @binding(6) var<storage, read_write> signal: array<vec2<f32>>;
+@group(0) @binding(7) var<storage, read_write> impacts: array<GpuImpact>;
+
+// The variant this invocation works on.
+var<private> VID: u32;

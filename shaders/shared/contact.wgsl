@@ -1,0 +1,161 @@
+// Twin of src/model/contact.rs: ball/raceway Hertz contact with damping and
+// traction over strips across the contact ellipse (MODEL.md §3–4).
+#define_import_path ballpass::contact
+
+#import ballpass::layout::GpuRace
+#import ballpass::bindings::{params, VID}
+#import ballpass::math::sin_cos
+#import ballpass::traction::mu_over_u
+#import ballpass::defect::PitContacts
+
+struct BallMotion {
+    x: f32,
+    dr: f32,
+    velocity: vec3<f32>,
+    omega: vec3<f32>,
+}
+
+struct RaceMotion {
+    displacement: vec3<f32>,
+    velocity: vec3<f32>,
+    spin: f32,
+}
+
+struct ContactGeometry {
+    r_bc: vec3<f32>,
+    distance: f32,
+    deflection: f32,
+    normal: vec3<f32>,
+    across: vec3<f32>,
+    angle: f32,
+    centre_offset: vec3<f32>,
+}
+
+struct ContactForce {
+    force: vec3<f32>,
+    moment: vec3<f32>,
+    load: f32,
+    angle: f32,
+    deflection: f32,
+}
+
+fn geometry(race: GpuRace, ball: BallMotion, rm: RaceMotion) -> ContactGeometry {
+    let pitch_radius = params[VID].pitch_radius;
+    let u = rm.displacement;
+    let a = pitch_radius + ball.dr - u.z;
+    let ut = u.y;
+    let rho = sqrt(a * a + ut * ut);
+    let radial = (ball.dr - u.z - race.groove_offset_r) + ut * ut / (rho + a);
+    let axial = ball.x - u.x - race.groove_offset_x;
+    let n_rho = vec3<f32>(0.0, -ut / rho, a / rho);
+    let r_bc = vec3<f32>(axial, 0.0, 0.0) + n_rho * radial;
+    let distance = sqrt(axial * axial + radial * radial);
+    let ex = axial / distance;
+    let er = radial / distance;
+    var g: ContactGeometry;
+    g.r_bc = r_bc;
+    g.distance = distance;
+    g.deflection = distance - race.free_distance;
+    g.normal = r_bc / distance;
+    g.across = vec3<f32>(-er, 0.0, 0.0) + n_rho * ex;
+    g.angle = ballpass::math::atan_acc(axial / radial);
+    g.centre_offset = vec3<f32>(ball.x - u.x, -ut, a);
+    return g;
+}
+
+fn no_force(angle: f32, deflection: f32) -> ContactForce {
+    return ContactForce(vec3<f32>(0.0), vec3<f32>(0.0), 0.0, angle, deflection);
+}
+
+struct Traction {
+    force: vec3<f32>,
+    moment: vec3<f32>,
+}
+
+fn traction(race: GpuRace, ball: BallMotion, rm: RaceMotion, g: ContactGeometry, load: f32, semi_major: f32) -> Traction {
+    let fd = race.groove_radius;
+    let c = g.centre_offset;
+    let race_at_ball = rm.velocity + vec3<f32>(0.0, rm.spin * c.z, -rm.spin * c.y);
+    let u_zero = race_at_ball - ball.velocity;
+    let w = vec3<f32>(-rm.spin, 0.0, 0.0) - ball.omega;
+    let groove = -g.r_bc;
+    let n = params[VID].strips;
+    let kind = params[VID].traction_kind;
+    var tc = params[VID].traction;
+    var dpsi = 0.0;
+    if n > 1u {
+        dpsi = semi_major * (params[VID].strip_position[1] - params[VID].strip_position[0]) / fd;
+    }
+    let sc_first = sin_cos(semi_major * params[VID].strip_position[0] / fd);
+    let scd = sin_cos(dpsi);
+    var sk = sc_first.x;
+    var ck = sc_first.y;
+    var force = vec3<f32>(0.0);
+    var moment = vec3<f32>(0.0);
+    for (var k = 0u; k < n; k++) {
+        let m = g.normal * ck + g.across * sk;
+        let d = groove + m * fd;
+        let uu = u_zero + cross(w, d);
+        let ut = uu - m * dot(uu, m);
+        let speed = length(ut);
+        let fk = ut * (mu_over_u(kind, tc[0], tc[1], tc[2], tc[3], tc[4], speed) * load * params[VID].strip_weight[k]);
+        force += fk;
+        moment += cross(d, fk);
+        let sn = sk * scd.y + ck * scd.x;
+        ck = ck * scd.y - sk * scd.x;
+        sk = sn;
+    }
+    return Traction(force, moment);
+}
+
+fn force(race: GpuRace, ball: BallMotion, rm: RaceMotion, g: ContactGeometry) -> ContactForce {
+    let deflection = g.deflection;
+    if deflection <= 0.0 {
+        return no_force(g.angle, deflection);
+    }
+    let rate = dot(g.normal, ball.velocity - rm.velocity);
+    let sqrt_d = sqrt(deflection);
+    let load = max(race.stiffness * deflection * sqrt_d + race.damping * rate, 0.0);
+    var f = g.normal * (-load);
+    var m = vec3<f32>(0.0);
+    if load > 0.0 {
+        let t = traction(race, ball, rm, g, load, race.axis_coefficient * sqrt_d);
+        f += t.force;
+        m += t.moment;
+    }
+    return ContactForce(f, m, load, g.angle, deflection);
+}
+
+struct PittedForce {
+    f: ContactForce,
+    low: f32,
+    high: f32,
+    bottom: f32,
+}
+
+fn pitted_force(race: GpuRace, ball: BallMotion, rm: RaceMotion, g: ContactGeometry, pit: PitContacts, tangent: vec3<f32>, centre_rate: f32) -> PittedForce {
+    let rate = dot(g.normal, ball.velocity - rm.velocity);
+    var f = vec3<f32>(0.0);
+    var total = 0.0;
+    var loads = array<f32, 3>(0.0, 0.0, 0.0);
+    var pts = array<ballpass::defect::PitPoint, 3>(pit.low, pit.high, pit.bottom);
+    for (var i = 0u; i < 3u; i++) {
+        let pt = pts[i];
+        if !pt.valid {
+            continue;
+        }
+        let ov = pt.overlap;
+        let q = max(race.stiffness * ov * sqrt(ov) + race.damping * (rate + pt.slope * centre_rate), 0.0);
+        f += (g.normal * pt.dir_n + tangent * pt.dir_t) * q;
+        total += q;
+        loads[i] = q;
+    }
+    var m = vec3<f32>(0.0);
+    if total > 0.0 {
+        let semi_major = race.axis_coefficient * pow(total / race.stiffness, 1.0 / 3.0);
+        let t = traction(race, ball, rm, g, total, semi_major);
+        f += t.force;
+        m += t.moment;
+    }
+    return PittedForce(ContactForce(f, m, total, g.angle, g.deflection), loads[0], loads[1], loads[2]);
+}
