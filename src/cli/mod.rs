@@ -1,6 +1,7 @@
 //! The `ballpass` command line.
 
 mod case_args;
+mod ensemble;
 mod envelope;
 mod kinematics;
 mod quasistatic;
@@ -43,6 +44,8 @@ pub enum Command {
     Simulate(simulate::Args),
     /// Envelope analysis of a vibration signal: fault frequencies and a diagnosis.
     Envelope(envelope::Args),
+    /// Many variants of a case in lockstep on the GPU (or lavapipe, or the CPU).
+    Ensemble(ensemble::Args),
 }
 
 /// Entry point of the binary.
@@ -59,6 +62,7 @@ pub fn main() -> ExitCode {
         Command::Quasistatic(a) => quasistatic::run(a),
         Command::Simulate(a) => simulate::run(a),
         Command::Envelope(a) => envelope::run(a),
+        Command::Ensemble(a) => ensemble::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -182,12 +182,19 @@ pub enum Integrator {
     Rkf45,
 }
 
-#[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq, Eq)]
+/// Where a run executes. `auto` prefers a hardware GPU, then a CPU Vulkan
+/// device (lavapipe), then the CPU f64 reference; `gpu` takes any wgpu
+/// adapter (hardware or CPU Vulkan) and fails without one; `cpu` is the f64
+/// reference; `cpu-f32` the CPU twin of the shaders.
+#[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq, Eq, clap::ValueEnum)]
 #[serde(rename_all = "lowercase")]
 pub enum Backend {
     Auto,
     Gpu,
     Cpu,
+    #[serde(rename = "cpu-f32")]
+    #[value(name = "cpu-f32")]
+    CpuF32,
 }
 
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
@@ -424,6 +431,9 @@ impl Case {
             }
             if df.race == DefectRace::Ball && !(1..=b.balls).contains(&df.ball) {
                 return Err(CaseError::range(&key("ball"), df.ball, format!("must be a ball number in [1, {}]", b.balls)));
+            }
+            if df.race == DefectRace::Ball && self.defect[..i].iter().any(|o| o.race == DefectRace::Ball && o.ball == df.ball) {
+                return Err(CaseError::range(&key("ball"), df.ball, "one spall per ball: this ball already has one"));
             }
         }
 

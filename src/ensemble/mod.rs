@@ -2,12 +2,158 @@
 //! kernels (on a GPU or on a CPU Vulkan device such as lavapipe) or by their
 //! CPU twin, with results comparable key by key with `simulate`.
 
+pub mod backend;
 pub mod engine;
+pub mod files;
 pub mod plan;
 pub mod run;
 pub mod variant;
+pub mod vary;
 
+pub use backend::{select, Engines, Selection};
 pub use engine::{CpuTwin, Engine, EngineError};
 pub use plan::Plan;
 pub use run::{run_chunk, VariantResult};
 pub use variant::Variant;
+
+use rayon::prelude::*;
+
+use crate::config::Case;
+
+/// Progress of an ensemble: variants finished of all, and simulated
+/// seconds advanced per wall second (variants × simulated time).
+pub struct Progress {
+    pub variants_done: usize,
+    pub variants: usize,
+    pub steps_done: u64,
+    pub steps: u64,
+    pub simulated_per_wall: f64,
+}
+
+/// Every simulation setting must be common to all variants (they advance in lockstep).
+pub fn common_plan(cases: &[Case]) -> Result<Plan, String> {
+    let first = &cases.first().ok_or("an ensemble needs at least one variant")?.simulation;
+    for (i, c) in cases.iter().enumerate() {
+        let s = &c.simulation;
+        for (key, a, b) in [
+            ("step_s", first.step_s, s.step_s),
+            ("settle_s", first.settle_s, s.settle_s),
+            ("duration_s", first.duration_s, s.duration_s),
+            ("output_rate_hz", first.output_rate_hz, s.output_rate_hz),
+        ] {
+            if a != b {
+                return Err(format!("simulation.{key} differs in variant {i} ({b} vs {a}): the variants of an ensemble advance in lockstep"));
+            }
+        }
+    }
+    Plan::new(first)
+}
+
+/// Runs every case on the selected backend, `chunk` variants at a time
+/// (bounded by what the device holds). Results are in case order; a
+/// variant that diverges is reported and the others carry on. `done` gets
+/// each chunk's results as soon as they are read back.
+pub fn run_ensemble(
+    cases: &[Case],
+    sel: &mut Selection,
+    chunk: Option<usize>,
+    progress: &mut dyn FnMut(&Progress),
+    done: &mut dyn FnMut(&[VariantResult]),
+) -> Result<Vec<VariantResult>, String> {
+    let plan = common_plan(cases)?;
+    let start = std::time::Instant::now();
+    let sim_t = plan.total_steps as f64 * plan.step_s;
+    let mut results = Vec::with_capacity(cases.len());
+    let adapter = sel.adapter.clone();
+    let engine: &mut dyn Engine = match &mut sel.engine {
+        Engines::Gpu(g) => g.as_mut(),
+        Engines::Twin(t) => t,
+        Engines::Reference => {
+            // The f64 reference, chunk by chunk so that progress and partial results flow.
+            let size = chunk.unwrap_or(rayon::current_num_threads() * 2).max(1);
+            for (k, part) in cases.chunks(size).enumerate() {
+                let rs: Vec<VariantResult> = part
+                    .par_iter()
+                    .enumerate()
+                    .map(|(i, c)| reference_result(k * size + i, c, &adapter))
+                    .collect();
+                done(&rs);
+                results.extend(rs);
+                let el = start.elapsed().as_secs_f64().max(1e-9);
+                progress(&Progress {
+                    variants_done: results.len(),
+                    variants: cases.len(),
+                    steps_done: plan.total_steps as u64,
+                    steps: plan.total_steps as u64,
+                    simulated_per_wall: results.len() as f64 * sim_t / el,
+                });
+            }
+            return Ok(results);
+        }
+    };
+    let size = chunk.unwrap_or(4096).min(engine.max_variants()).max(1);
+    for (k, part) in cases.chunks(size).enumerate() {
+        let first = k * size;
+        let mut variants = Vec::with_capacity(part.len());
+        let mut failed = Vec::new();
+        for (i, c) in part.iter().enumerate() {
+            match Variant::prepare(c, &plan) {
+                Ok(v) => variants.push((first + i, v)),
+                Err(e) => failed.push(VariantResult::failed(first + i, format!("variant {}: {e}", first + i))),
+            }
+        }
+        let (idx, mut vs): (Vec<usize>, Vec<Variant>) = variants.into_iter().unzip();
+        let done_before = results.len();
+        let mut rs = if vs.is_empty() {
+            Vec::new()
+        } else {
+            let mut on_step = |s: u32, total: u32| {
+                let el = start.elapsed().as_secs_f64().max(1e-9);
+                let frac = s as f64 / total as f64;
+                progress(&Progress {
+                    variants_done: done_before,
+                    variants: cases.len(),
+                    steps_done: s as u64,
+                    steps: total as u64,
+                    simulated_per_wall: (done_before as f64 + frac * part.len() as f64) * sim_t / el,
+                });
+            };
+            run_chunk(engine, &mut vs, first, &plan, &mut on_step).map_err(|e| {
+                format!("{e}; {} variants finished before this chunk are kept", results.len())
+            })?
+        };
+        for (r, i) in rs.iter_mut().zip(&idx) {
+            r.index = *i;
+            r.adapter = adapter.clone();
+        }
+        rs.extend(failed);
+        rs.sort_by_key(|r| r.index);
+        done(&rs);
+        results.extend(rs);
+    }
+    let el = start.elapsed().as_secs_f64().max(1e-9);
+    progress(&Progress {
+        variants_done: results.len(),
+        variants: cases.len(),
+        steps_done: plan.total_steps as u64,
+        steps: plan.total_steps as u64,
+        simulated_per_wall: results.len() as f64 * sim_t / el,
+    });
+    Ok(results)
+}
+
+/// One case on the f64 reference, as an ensemble result.
+pub fn reference_result(index: usize, case: &Case, adapter: &str) -> VariantResult {
+    match crate::sim::run(case, None) {
+        Ok(out) => VariantResult {
+            index,
+            adapter: adapter.to_string(),
+            signal_y: out.series.housing_acceleration_y.iter().map(|&v| v as f32).collect(),
+            signal_z: out.series.housing_acceleration_z.iter().map(|&v| v as f32).collect(),
+            impacts: out.impacts,
+            summary: Some(out.summary),
+            diverged: None,
+        },
+        Err(e) => VariantResult::failed(index, format!("variant {index}: {e}")),
+    }
+}

@@ -16,6 +16,7 @@ use crate::sim::{Summary, WindowStats};
 #[derive(Clone, Debug, Serialize)]
 pub struct VariantResult {
     pub index: usize,
+    pub adapter: String,
     #[serde(flatten)]
     pub summary: Option<Summary>,
     /// Set when the variant left the physical range and was dropped.
@@ -27,6 +28,12 @@ pub struct VariantResult {
     pub signal_z: Vec<f32>,
     #[serde(skip)]
     pub impacts: Vec<Impact>,
+}
+
+impl VariantResult {
+    pub fn failed(index: usize, why: String) -> Self {
+        Self { index, adapter: String::new(), summary: None, diverged: Some(why), signal_y: Vec::new(), signal_z: Vec::new(), impacts: Vec::new() }
+    }
 }
 
 /// Per-variant bookkeeping while its chunk runs.
@@ -154,6 +161,7 @@ pub fn run_chunk(
                 };
                 return VariantResult {
                     index: first_index + i,
+                    adapter: String::new(),
                     summary: None,
                     diverged: Some(format!(
                         "variant {} diverged at t = {:.6e} s (step {}): {} left the physical range",
@@ -193,7 +201,15 @@ pub fn run_chunk(
             let mut summary = Summary::new(&v.case, &v.qs, &stats);
             summary.ball_steps_per_second = plan.total_steps as f64 * z * variants.len() as f64 / wall.max(1e-12);
             summary.impacts = spacing_stats(&t.impacts, v.model.params.defects.len());
-            VariantResult { index: first_index + i, summary: Some(summary), diverged: None, signal_y: t.signal_y, signal_z: t.signal_z, impacts: t.impacts }
+            VariantResult {
+                index: first_index + i,
+                adapter: String::new(),
+                summary: Some(summary),
+                diverged: None,
+                signal_y: t.signal_y,
+                signal_z: t.signal_z,
+                impacts: t.impacts,
+            }
         })
         .collect())
 }

@@ -1,0 +1,84 @@
+//! Choosing where an ensemble runs, and saying so.
+
+use crate::config::Backend;
+use crate::gpu::selftest::SelfTest;
+use crate::gpu::{context, GpuEngine};
+
+use super::engine::CpuTwin;
+
+pub enum Engines {
+    Gpu(Box<GpuEngine>),
+    Twin(CpuTwin),
+    /// The CPU f64 reference (`sim::run`), variants in parallel.
+    Reference,
+}
+
+pub struct Selection {
+    pub engine: Engines,
+    /// "gpu", "lavapipe", "cpu-f32" or "cpu-f64".
+    pub backend: String,
+    pub adapter: String,
+    /// Why this one, in a sentence for the user.
+    pub note: String,
+    pub selftest: Option<SelfTest>,
+}
+
+/// `BALLPASS_BACKEND` (auto, gpu, cpu, cpu-f32) overrides the request.
+pub fn requested(flag: Backend) -> Result<Backend, String> {
+    match std::env::var("BALLPASS_BACKEND") {
+        Ok(v) if !v.is_empty() => <Backend as clap::ValueEnum>::from_str(&v, true)
+            .map_err(|_| format!("BALLPASS_BACKEND = {v:?} is not one of auto, gpu, cpu, cpu-f32")),
+        _ => Ok(flag),
+    }
+}
+
+fn reference(note: String) -> Selection {
+    Selection {
+        engine: Engines::Reference,
+        backend: "cpu-f64".into(),
+        adapter: format!("CPU f64 reference, {} threads", rayon::current_num_threads()),
+        note,
+        selftest: None,
+    }
+}
+
+pub fn select(flag: Backend) -> Result<Selection, String> {
+    let want = requested(flag)?;
+    match want {
+        Backend::Cpu => Ok(reference("backend cpu: the CPU f64 reference".into())),
+        Backend::CpuF32 => {
+            let t = CpuTwin::new();
+            let adapter = super::Engine::adapter(&t);
+            Ok(Selection { engine: Engines::Twin(t), backend: "cpu-f32".into(), adapter, note: "backend cpu-f32: the shaders' CPU twin".into(), selftest: None })
+        }
+        Backend::Gpu | Backend::Auto => {
+            let ctx = match context::open(true)? {
+                Some(c) => c,
+                None if want == Backend::Auto => {
+                    return Ok(reference("no GPU or CPU Vulkan adapter found: falling back to the CPU f64 reference".into()))
+                }
+                None => return Err("backend gpu: no GPU or CPU Vulkan adapter found (install mesa-vulkan-drivers for lavapipe, or use --backend cpu)".into()),
+            };
+            let st = crate::gpu::selftest::run(&ctx)?;
+            let adapter = ctx.describe();
+            if !st.passed() {
+                let msg = format!(
+                    "{adapter}: the compensated arithmetic self-test failed (Kahan {} vs exact {}, plain {}): its compiler drops compensation terms",
+                    st.compensated, st.exact, st.plain
+                );
+                if want == Backend::Auto {
+                    return Ok(reference(format!("{msg}; falling back to the CPU f64 reference")));
+                }
+                return Err(msg);
+            }
+            let label = ctx.backend_label();
+            let note = if ctx.is_cpu() {
+                format!("no hardware GPU: running the WGSL kernels on the CPU Vulkan device {}", ctx.info.name)
+            } else {
+                format!("running the WGSL kernels on {}", ctx.info.name)
+            };
+            let engine = GpuEngine::new(ctx).map_err(|e| e.to_string())?;
+            Ok(Selection { engine: Engines::Gpu(Box::new(engine)), backend: label, adapter, note, selftest: Some(st) })
+        }
+    }
+}

@@ -1,0 +1,71 @@
+//! The Rust structs of `gpu::layout` and their WGSL mirrors in
+//! `shaders/shared/layout.wgsl` agree field by field: names, order,
+//! offsets and sizes (naga's layouter gives the WGSL side).
+
+use std::collections::HashMap;
+use std::mem::{offset_of, size_of};
+
+use ballpass::gpu::layout::*;
+
+/// (struct, [(field, offset)], size) as WGSL lays them out.
+fn wgsl_layout() -> HashMap<String, (Vec<(String, u32)>, u32)> {
+    let module = ballpass::gpu::shaders::layout_module().expect("layout.wgsl parses");
+    let mut layouter = naga::proc::Layouter::default();
+    layouter.update(module.to_ctx()).unwrap();
+    let mut out = HashMap::new();
+    for (_, ty) in module.types.iter() {
+        if let naga::TypeInner::Struct { members, span } = &ty.inner {
+            let fields = members.iter().map(|m| (m.name.clone().unwrap(), m.offset)).collect();
+            out.insert(ty.name.clone().unwrap(), (fields, *span));
+        }
+    }
+    out
+}
+
+macro_rules! check {
+    ($map:expr, $ty:ident { $($f:ident),* $(,)? }) => {{
+        let (fields, span) = $map.get(stringify!($ty)).unwrap_or_else(|| panic!("{} missing in WGSL", stringify!($ty)));
+        let rust: Vec<(&str, usize)> = vec![$((stringify!($f), offset_of!($ty, $f))),*];
+        assert_eq!(fields.len(), rust.len(), "{}: WGSL has {} fields, Rust {}", stringify!($ty), fields.len(), rust.len());
+        for ((wn, wo), (rn, ro)) in fields.iter().zip(&rust) {
+            assert_eq!(wn, rn, "{}: field order", stringify!($ty));
+            assert_eq!(*wo as usize, *ro, "{}.{}: WGSL offset {} vs Rust {}", stringify!($ty), rn, wo, ro);
+        }
+        assert_eq!(*span as usize, size_of::<$ty>(), "{}: size", stringify!($ty));
+    }};
+}
+
+#[test]
+fn rust_and_wgsl_layouts_agree() {
+    let m = wgsl_layout();
+    check!(m, GpuRace { groove_offset_r, groove_offset_x, groove_radius, free_distance, stiffness, axis_coefficient, damping, pad });
+    check!(m, GpuDefect { site, ball, point_mass, pad_a, half_width, depth, angle, pad_b, body_direction });
+    check!(m, GpuCage {
+        mass, polar_inertia, pocket_clearance, pocket_stiffness, pocket_damping, pocket_friction, guide_clearance,
+        land_coefficient, land_damping, land_friction, land_contact_radius, friction_speed,
+    });
+    check!(m, GpuParams {
+        balls, strips, traction_kind, guidance, defects, pad_a, pad_b, pad_c, pitch_radius, ball_radius, ball_mass,
+        ball_inertia, inner, outer, traction, cage, inner_race_mass, housing_mass, housing_stiffness, housing_damping,
+        shaft_speed, load_x, load_y, load_z, pitch_angle, free_contact_angle, shaft_step_hi, shaft_step_lo,
+        strip_position, strip_weight, defect,
+    });
+    check!(m, GpuCrossing { defect, entry_step, impact_step, peak_step, last_overlap, impact_frac, progress, peak });
+    check!(m, GpuBall { y, c, turns, pad, sums, sums_c, crossing });
+    check!(m, GpuBodies { y, c, cage_turns, status, fail_step, fail_var, impacts, instants, steps_done, pad_b });
+    check!(m, GpuImpact { step, frac, ball, race, defect, peak, peak_step, entry_step, progress, pad_a, pad_b, pad_c });
+    check!(m, GpuRun {
+        step_s, one, variants, lanes, first_step, steps, settle_steps, end_window, decimation, half_length, slots,
+        n_out, first_output, outputs_per_dispatch, impact_capacity, pad_inputs,
+    });
+}
+
+#[test]
+fn shaders_compose_and_validate() {
+    for s in [ballpass::gpu::shaders::STEP, ballpass::gpu::shaders::SELFTEST] {
+        let module = ballpass::gpu::shaders::compose(s).unwrap_or_else(|e| panic!("{}: {e}", s.0));
+        naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::empty())
+            .validate(&module)
+            .unwrap_or_else(|e| panic!("{}: {e:?}", s.0));
+    }
+}
