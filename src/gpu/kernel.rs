@@ -61,6 +61,8 @@ pub struct GpuEngine {
     bufs: Option<Buffers>,
     pending: VecDeque<Pending>,
     next_slot: usize,
+    /// Fixed dispatch length, when set (else chosen from the device).
+    dispatch_steps: Option<u32>,
 }
 
 fn storage(dev: &wgpu::Device, label: &str, contents: &[u8], extra: wgpu::BufferUsages) -> wgpu::Buffer {
@@ -101,7 +103,13 @@ impl GpuEngine {
             bufs: None,
             pending: VecDeque::new(),
             next_slot: 0,
+            dispatch_steps: std::env::var("BALLPASS_DISPATCH_STEPS").ok().and_then(|v| v.parse::<u32>().ok()),
         })
+    }
+
+    /// Fixes the number of steps per dispatch (results do not depend on it).
+    pub fn set_dispatch_steps(&mut self, steps: Option<u32>) {
+        self.dispatch_steps = steps;
     }
 
     pub fn context(&self) -> &GpuContext {
@@ -157,7 +165,7 @@ impl Engine for GpuEngine {
         } else {
             ((1e8 / ball_count as f64) as u32).clamp(16, 20_000)
         };
-        if let Some(n) = std::env::var("BALLPASS_DISPATCH_STEPS").ok().and_then(|v| v.parse::<u32>().ok()) {
+        if let Some(n) = self.dispatch_steps {
             self.max_steps = n.max(1);
         }
         let mut plan = plan.clone();

@@ -1,0 +1,154 @@
+//! The WGSL kernels, run for real on whatever wgpu adapter the machine has
+//! (Mesa's lavapipe on CI), against the CPU f64 reference.
+
+use ballpass::config::{load_case, Case};
+use ballpass::ensemble::{self, Engine, Engines, Plan, Selection, Variant, VariantResult};
+use ballpass::gpu::{context, GpuEngine};
+use ballpass::integrate::Rk4;
+use ballpass::model::state::ball;
+
+fn engine() -> GpuEngine {
+    let ctx = context::open(true).unwrap().expect(
+        "no wgpu adapter: install Mesa's Vulkan drivers (apt-get install mesa-vulkan-drivers libvulkan1) or run scripts/test",
+    );
+    GpuEngine::new(ctx).unwrap()
+}
+
+fn selection(e: GpuEngine) -> Selection {
+    let adapter = e.adapter();
+    Selection { backend: e.backend(), engine: Engines::Gpu(Box::new(e)), adapter, note: String::new(), selftest: None }
+}
+
+fn case(sets: &[&str]) -> Case {
+    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+    load_case(Some("niu2015"), None, &sets).unwrap()
+}
+
+fn run_gpu(cases: &[Case], dispatch: Option<u32>, chunk: Option<usize>) -> Vec<VariantResult> {
+    let mut e = engine();
+    e.set_dispatch_steps(dispatch);
+    let mut sel = selection(e);
+    ensemble::run_ensemble(cases, &mut sel, chunk, &mut |_| {}, &mut |_| {}).unwrap()
+}
+
+const SHORT: [&str; 2] = ["simulation.settle_s=0.01", "simulation.duration_s=0.01"];
+
+fn with(extra: &[&'static str]) -> Vec<&'static str> {
+    let mut v = SHORT.to_vec();
+    v.extend_from_slice(extra);
+    v
+}
+
+#[test]
+fn compensation_survives_the_adapters_compiler() {
+    let ctx = context::open(true).unwrap().expect("adapter");
+    let st = ballpass::gpu::selftest::run(&ctx).unwrap();
+    println!("{}: Kahan {} (exact {}), plain {}, Kahan without the run-time one {}", ctx.describe(), st.compensated, st.exact, st.plain, st.unprotected);
+    assert!(st.passed(), "{st:?}");
+}
+
+#[test]
+fn wgsl_f32_agrees_with_cpu_f64() {
+    let cases = vec![
+        case(&with(&[])),
+        case(&with(&["defect.race=outer", "defect.angle_deg=100"])),
+        case(&with(&["defect.race=inner", "defect.angle_deg=100"])),
+        case(&with(&["defect.race=ball", "defect.angle_deg=90", "operating.shaft_rpm=3000"])),
+    ];
+    let gpu = run_gpu(&cases, None, None);
+    for (c, g) in cases.iter().zip(&gpu) {
+        let f = ballpass::sim::run(c, None).unwrap().summary;
+        let g = g.summary.as_ref().unwrap_or_else(|| panic!("{:?}", g.diverged));
+        let rel = |a: f64, b: f64| (a - b).abs() / b.abs();
+        let d = [
+            ("orbit", rel(g.ball_orbit_speed_rad_s, f.ball_orbit_speed_rad_s)),
+            ("cage", rel(g.cage_speed_rad_s, f.cage_speed_rad_s)),
+            ("BPFO", rel(g.bpfo_hz_dynamic, f.bpfo_hz_dynamic)),
+            ("BPFI", rel(g.bpfi_hz_dynamic, f.bpfi_hz_dynamic)),
+            ("alpha_i", rel(g.contact_angle_inner_deg, f.contact_angle_inner_deg)),
+            ("alpha_o", rel(g.contact_angle_outer_deg, f.contact_angle_outer_deg)),
+        ];
+        println!("{:?} defect: {}", c.defect.first().map(|d| d.race), d.iter().map(|(k, v)| format!("{k} {v:.2e}")).collect::<Vec<_>>().join(", "));
+        for (k, v) in d {
+            assert!(v < 2e-4, "{k}: relative difference {v:e}");
+        }
+        for (a, b) in g.impacts.iter().zip(&f.impacts) {
+            println!("   impact rate {:.3} Hz vs {:.3} Hz", a.impact_rate_hz, b.impact_rate_hz);
+            assert!(rel(a.impact_rate_hz, b.impact_rate_hz) < 2e-3);
+        }
+        assert_eq!(g.impacts.len(), f.impacts.len());
+    }
+}
+
+#[test]
+fn trajectories_agree_over_the_first_milliseconds() {
+    // 2 ms of the outer-spall case, state by state.
+    let c = case(&["simulation.settle_s=0.002", "simulation.duration_s=0.002", "defect.race=outer", "defect.angle_deg=100"]);
+    let plan = Plan::new(&c.simulation).unwrap();
+    let v = Variant::prepare(&c, &plan).unwrap();
+    let mut e = engine();
+    e.load(&[v.gpu], &[v.init.clone()], &plan).unwrap();
+    let mut st = None;
+    for seg in plan.segments(e.max_steps()).into_iter().take_while(|s| s.end <= plan.settle_steps) {
+        let end = seg.end;
+        e.submit(seg, end == plan.settle_steps).unwrap();
+        st = e.collect().unwrap().snapshot.map(|mut s| s.remove(0)).or(st);
+    }
+    let st = st.unwrap();
+    let got = ballpass::ensemble::variant::state_to_f64(&v.model, &st);
+    let model = &v.model;
+    let mut y = v.qs.initial_state(&model.params, &model.layout);
+    let mut rk = Rk4::new(y.len());
+    let mut f = |t: f64, y: &[f64], d: &mut [f64], _: bool| model.derivative(t, y, d, None);
+    for i in 0..plan.settle_steps {
+        rk.step(&mut f, i as f64 * plan.step_s, plan.step_s, &mut y);
+    }
+    let l = model.layout;
+    let (mut pos, mut speed, mut spin) = (0f64, 0f64, 0f64);
+    for j in 0..model.params.balls {
+        let o = l.ball(j);
+        pos = pos.max((got[o + ball::X] - y[o + ball::X]).abs()).max((got[o + ball::DR] - y[o + ball::DR]).abs());
+        speed = speed.max((got[o + ball::THETA_DOT] - y[o + ball::THETA_DOT]).abs() / y[o + ball::THETA_DOT]);
+        spin = spin.max((got[o + ball::WX] - y[o + ball::WX]).abs() / y[o + ball::WX].abs());
+    }
+    println!("after 2 ms: ball positions within {pos:.2e} m, orbit speeds {speed:.2e}, spins {spin:.2e} (relative)");
+    assert!(pos < 5e-9, "positions {pos:e} m");
+    assert!(speed < 2e-5 && spin < 2e-5, "speeds {speed:e}, spins {spin:e}");
+}
+
+#[test]
+fn results_are_bit_identical_whatever_the_chunking() {
+    let cases: Vec<Case> = (0..6)
+        .map(|i| {
+            let rpm = format!("operating.shaft_rpm={}", 9000 + 1000 * i);
+            let sets = ["simulation.settle_s=0.004", "simulation.duration_s=0.004", "defect.race=outer", "defect.angle_deg=100", rpm.as_str()];
+            case(&sets)
+        })
+        .collect();
+    let a = run_gpu(&cases, None, None);
+    let b = run_gpu(&cases, None, None);
+    let c = run_gpu(&cases, Some(37), Some(4));
+    for ((x, y), z) in a.iter().zip(&b).zip(&c) {
+        let bits = |r: &VariantResult| r.signal_y.iter().chain(&r.signal_z).map(|v| v.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(x), bits(y), "rerun differs (variant {})", x.index);
+        assert_eq!(bits(x), bits(z), "chunking changes variant {}", x.index);
+        let (sx, sz) = (x.summary.as_ref().unwrap(), z.summary.as_ref().unwrap());
+        assert_eq!(sx.ball_orbit_speed_rad_s.to_bits(), sz.ball_orbit_speed_rad_s.to_bits());
+        assert_eq!(x.impacts, z.impacts);
+    }
+}
+
+#[test]
+fn a_diverging_variant_is_dropped_without_disturbing_the_others() {
+    let good = case(&["simulation.settle_s=0.002", "simulation.duration_s=0.002"]);
+    // A housing of a milligram on its 15 MN/m spring rings at 3.9·10⁶ rad/s: the
+    // 1 µs step cannot follow it.
+    let bad = case(&["simulation.settle_s=0.002", "simulation.duration_s=0.002", "housing.mass_kg=1e-6"]);
+    let mixed = run_gpu(&[good.clone(), bad, good.clone()], None, None);
+    let clean = run_gpu(&[good.clone(), good], None, None);
+    let why = mixed[1].diverged.as_ref().expect("variant 1 diverges");
+    println!("{why}");
+    assert!(why.contains("variant 1") && why.contains("step") && (why.contains("housing") || why.contains("ball")), "{why}");
+    assert_eq!(mixed[0].signal_y, clean[0].signal_y);
+    assert_eq!(mixed[2].signal_y, clean[1].signal_y);
+}
