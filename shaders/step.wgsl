@@ -4,7 +4,7 @@
 // not depend on scheduling). Twin: src/cpu/step.rs.
 
 #import ballpass::layout::{GpuCrossing, GpuImpact}
-#import ballpass::bindings::{run, params, taps, balls, bodies, fir, signal, impacts, VID}
+#import ballpass::bindings::{run, params, taps, balls, bodies, fir, signal, impacts, VID, P}
 #import ballpass::math::{kahan, not_finite, PI, TWO_PI_HI, TWO_PI_LO}
 #import ballpass::ball::{Bodies, BallOutput, DefectProbe, ball_forces, bodies_derivative, spall_of}
 #import ballpass::cage::CageMotion
@@ -46,8 +46,8 @@ fn out_of_range(v: f32, lim: f32) -> bool {
 
 // Twin of cpu::step::check for one ball: 1 + the first bad variable, or 0.
 fn check_ball(y: array<f32, 13>) -> u32 {
-    let d = 2.0 * params[VID].ball_radius;
-    let omega = max(abs(params[VID].shaft_speed), 1.0);
+    let d = 2.0 * P.ball_radius;
+    let omega = max(abs(P.shaft_speed), 1.0);
     for (var k = 0u; k < 13u; k++) {
         var lim = 2.0;
         if k == 0u || k == 1u {
@@ -67,7 +67,7 @@ fn check_ball(y: array<f32, 13>) -> u32 {
 }
 
 fn check_bodies(y: array<f32, 17>) -> u32 {
-    let d = 2.0 * params[VID].ball_radius;
+    let d = 2.0 * P.ball_radius;
     for (var k = 0u; k < 17u; k++) {
         var lim = 3.0e38;
         if k == 1u || k == 2u || k == 12u || k == 13u {
@@ -129,7 +129,8 @@ fn main(@builtin(local_invocation_index) li: u32, @builtin(workgroup_id) wid: ve
     let valid = v < run.variants;
     let vs = min(v, run.variants - 1u);
     VID = vs;
-    let z = params[vs].balls;
+    P = params[vs];
+    let z = P.balls;
     let is_ball = valid && lane < z;
     let leader = valid && lane == 0u;
     let base = lv * lanes;
@@ -219,7 +220,7 @@ fn main(@builtin(local_invocation_index) li: u32, @builtin(workgroup_id) wid: ve
             }
             workgroupBarrier();
             if running && leader {
-                var inner_f = vec3<f32>(params[vs].load_x, params[vs].load_y, params[vs].load_z);
+                var inner_f = vec3<f32>(P.load_x, P.load_y, P.load_z);
                 var outer_f = vec2<f32>(0.0);
                 var cage_f = vec3<f32>(0.0);
                 for (var k = 0u; k < z; k++) {
@@ -237,7 +238,7 @@ fn main(@builtin(local_invocation_index) li: u32, @builtin(workgroup_id) wid: ve
                     accb[k] += w * kb[k];
                     next[k] = by[k] + a_next * h * kb[k];
                 }
-                next[16] = by[16] + a_next * (params[vs].shaft_step_hi + params[vs].shaft_step_lo);
+                next[16] = by[16] + a_next * (P.shaft_step_hi + P.shaft_step_lo);
                 wg_body[lv] = next;
             }
             workgroupBarrier();
@@ -267,8 +268,8 @@ fn main(@builtin(local_invocation_index) li: u32, @builtin(workgroup_id) wid: ve
                 by[k] = r.x;
                 bc[k] = r.y;
             }
-            var r = kahan(vec2<f32>(by[16], bc[16]), params[vs].shaft_step_hi, one);
-            r = kahan(r, params[vs].shaft_step_lo, one);
+            var r = kahan(vec2<f32>(by[16], bc[16]), P.shaft_step_hi, one);
+            r = kahan(r, P.shaft_step_lo, one);
             r = wrap_turns(r, &shaft_turns);
             by[16] = r.x;
             bc[16] = r.y;

@@ -2,7 +2,7 @@
 // reactions (one invocation's work), and the bodies' equations (one lane's).
 #define_import_path ballpass::ball
 
-#import ballpass::bindings::{params, VID}
+#import ballpass::bindings::P
 #import ballpass::layout::GpuRace
 #import ballpass::math::{sin_cos, to_local, to_inertial, rotate, wrap_angle, atan2_acc}
 #import ballpass::contact::{BallMotion, RaceMotion, ContactForce, geometry, force, pitted_force}
@@ -51,8 +51,8 @@ fn no_probe() -> DefectProbe {
 
 // The spall on ball j, if any: the index of its defect, or −1.
 fn spall_of(j: u32) -> i32 {
-    for (var i = 0u; i < params[VID].defects; i++) {
-        if params[VID].defect[i].site == 3u && params[VID].defect[i].ball == j {
+    for (var i = 0u; i < P.defects; i++) {
+        if P.defect[i].site == 3u && P.defect[i].ball == j {
             return i32(i);
         }
     }
@@ -62,23 +62,23 @@ fn spall_of(j: u32) -> i32 {
 fn race_contact(inner: bool, ball: BallMotion, rm: RaceMotion, j: u32, theta: f32, theta_dot: f32, shaft_angle: f32, spall: vec3<f32>, has_spall: bool) -> RaceContact {
     var race: GpuRace;
     if inner {
-        race = params[VID].inner;
+        race = P.inner;
     } else {
-        race = params[VID].outer;
+        race = P.outer;
     }
     let g = geometry(race, ball, rm);
-    if g.deflection <= 0.0 || params[VID].defects == 0u {
+    if g.deflection <= 0.0 || P.defects == 0u {
         return RaceContact(force(race, ball, rm, g), no_probe());
     }
     let concave = !inner;
-    let r_b = params[VID].ball_radius;
+    let r_b = P.ball_radius;
     let cos_a = abs(g.normal.z);
     let r_c = g.centre_offset.z + (r_b - g.deflection) * g.normal.z;
     let r_race = r_c / cos_a;
     let e_t = vec3<f32>(0.0, 1.0, 0.0);
     let tangent = normalize(e_t - g.normal * g.normal.y);
-    for (var i = 0u; i < params[VID].defects; i++) {
-        let d = params[VID].defect[i];
+    for (var i = 0u; i < P.defects; i++) {
+        let d = P.defect[i];
         var centre = 0.0;
         var half = 0.0;
         var rate = 0.0;
@@ -92,7 +92,7 @@ fn race_contact(inner: bool, ball: BallMotion, rm: RaceMotion, j: u32, theta: f3
             var speed = 0.0;
             if inner_site {
                 theta_d = d.angle + shaft_angle;
-                speed = params[VID].shaft_speed;
+                speed = P.shaft_speed;
             }
             let rel = wrap_angle(theta_d - theta);
             if abs(rel) * r_c > 2.0 * d.half_width {
@@ -148,7 +148,7 @@ fn race_contact(inner: bool, ball: BallMotion, rm: RaceMotion, j: u32, theta: f3
 fn ball_forces(j: u32, s: array<f32, 13>, has_spall: bool, b: Bodies) -> BallOutput {
     let theta = s[2];
     let theta_dot = s[5];
-    let r = params[VID].pitch_radius + s[1];
+    let r = P.pitch_radius + s[1];
     let sc = sin_cos(theta);
     let sin_t = sc.x;
     let cos_t = sc.y;
@@ -159,7 +159,7 @@ fn ball_forces(j: u32, s: array<f32, 13>, has_spall: bool, b: Bodies) -> BallOut
     motion.omega = vec3<f32>(s[6], s[7], s[8]);
     let il = to_local(b.inner_disp.y, b.inner_disp.z, sc);
     let ivl = to_local(b.inner_vel.y, b.inner_vel.z, sc);
-    let inner = RaceMotion(vec3<f32>(b.inner_disp.x, il.x, il.y), vec3<f32>(b.inner_vel.x, ivl.x, ivl.y), params[VID].shaft_speed);
+    let inner = RaceMotion(vec3<f32>(b.inner_disp.x, il.x, il.y), vec3<f32>(b.inner_vel.x, ivl.x, ivl.y), P.shaft_speed);
     let ol = to_local(b.housing.x, b.housing.y, sc);
     let ovl = to_local(b.housing.z, b.housing.w, sc);
     let outer = RaceMotion(vec3<f32>(0.0, ol.x, ol.y), vec3<f32>(0.0, ovl.x, ovl.y), 0.0);
@@ -168,19 +168,19 @@ fn ball_forces(j: u32, s: array<f32, 13>, has_spall: bool, b: Bodies) -> BallOut
         let q = vec4<f32>(s[9], s[10], s[11], s[12]);
         let qn = q / sqrt(dot(q, q));
         let k = spall_of(j);
-        let bd = params[VID].defect[k].body_direction;
+        let bd = P.defect[k].body_direction;
         let di = rotate(qn, vec3<f32>(bd[0], bd[1], bd[2]));
         let dl = to_local(di.y, di.z, sc);
         spall = vec3<f32>(di.x, dl.x, dl.y);
     }
     let ci = race_contact(true, motion, inner, j, theta, theta_dot, b.shaft_angle, spall, has_spall);
     let co = race_contact(false, motion, outer, j, theta, theta_dot, b.shaft_angle, spall, has_spall);
-    let delta = wrap_angle(theta - b.cage.phi - f32(j) * params[VID].pitch_angle);
+    let delta = wrap_angle(theta - b.cage.phi - f32(j) * P.pitch_angle);
     let fp = pocket(motion, b.cage, delta, sin_t, cos_t);
     let f = ci.f.force + co.f.force + fp.force;
     let m = ci.f.moment + co.f.moment + fp.moment;
-    let inv_m = 1.0 / params[VID].ball_mass;
-    let inv_i = 1.0 / params[VID].ball_inertia;
+    let inv_m = 1.0 / P.ball_mass;
+    let inv_i = 1.0 / P.ball_inertia;
     let vr = s[4];
     var out: BallOutput;
     out.d[0] = s[3];
@@ -222,17 +222,17 @@ fn ball_forces(j: u32, s: array<f32, 13>, has_spall: bool, b: Bodies) -> BallOut
 fn bodies_derivative(b: Bodies, inner_in: vec3<f32>, outer_in: vec2<f32>, cage_f: vec3<f32>) -> array<f32, 16> {
     var inner_f = inner_in;
     var outer_f = outer_in;
-    let outer_guided = params[VID].guidance == 0u;
+    let outer_guided = P.guidance == 0u;
     var lf: ballpass::cage::LandForce;
     if outer_guided {
         lf = land(b.cage, b.housing.x, b.housing.y, b.housing.z, b.housing.w, 0.0);
         outer_f = outer_f - vec2<f32>(lf.fy, lf.fz);
     } else {
-        lf = land(b.cage, b.inner_disp.y, b.inner_disp.z, b.inner_vel.y, b.inner_vel.z, params[VID].shaft_speed);
+        lf = land(b.cage, b.inner_disp.y, b.inner_disp.z, b.inner_vel.y, b.inner_vel.z, P.shaft_speed);
         inner_f.y -= lf.fy;
         inner_f.z -= lf.fz;
     }
-    let cp = params[VID].cage;
+    let cp = P.cage;
     var d: array<f32, 16>;
     d[0] = b.cage.phi_dot;
     d[1] = b.cage.vy;
@@ -240,17 +240,17 @@ fn bodies_derivative(b: Bodies, inner_in: vec3<f32>, outer_in: vec2<f32>, cage_f
     d[3] = (cage_f.z + lf.torque) / cp.polar_inertia;
     d[4] = (cage_f.x + lf.fy) / cp.mass;
     d[5] = (cage_f.y + lf.fz) / cp.mass;
-    let inv = 1.0 / params[VID].inner_race_mass;
+    let inv = 1.0 / P.inner_race_mass;
     d[6] = b.inner_vel.x;
     d[7] = b.inner_vel.y;
     d[8] = b.inner_vel.z;
     d[9] = inner_f.x * inv;
     d[10] = inner_f.y * inv;
     d[11] = inner_f.z * inv;
-    let inv_h = 1.0 / params[VID].housing_mass;
+    let inv_h = 1.0 / P.housing_mass;
     d[12] = b.housing.z;
     d[13] = b.housing.w;
-    d[14] = (outer_f.x - params[VID].housing_damping * b.housing.z - params[VID].housing_stiffness * b.housing.x) * inv_h;
-    d[15] = (outer_f.y - params[VID].housing_damping * b.housing.w - params[VID].housing_stiffness * b.housing.y) * inv_h;
+    d[14] = (outer_f.x - P.housing_damping * b.housing.z - P.housing_stiffness * b.housing.x) * inv_h;
+    d[15] = (outer_f.y - P.housing_damping * b.housing.w - P.housing_stiffness * b.housing.y) * inv_h;
     return d;
 }

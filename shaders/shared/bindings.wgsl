@@ -12,5 +12,8 @@
 @group(0) @binding(6) var<storage, read_write> signal: array<vec2<f32>>;
 @group(0) @binding(7) var<storage, read_write> impacts: array<GpuImpact>;
 
-// The variant this invocation works on.
+// The variant this invocation works on, and a private copy of its
+// parameters: read once per dispatch rather than at every use, so that a
+// CPU device (lavapipe) loads them as vectors instead of gathering them.
 var<private> VID: u32;
+var<private> P: GpuParams;

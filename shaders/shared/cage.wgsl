@@ -1,7 +1,7 @@
 // Twin of src/model/cage.rs: ball/pocket and cage/land contacts (MODEL.md §5).
 #define_import_path ballpass::cage
 
-#import ballpass::bindings::{params, VID}
+#import ballpass::bindings::P
 #import ballpass::contact::BallMotion
 #import ballpass::math::sin_cos
 
@@ -34,11 +34,11 @@ fn cage_spin(phi_dot: f32, q: vec3<f32>) -> vec3<f32> {
 }
 
 fn pocket(ball: BallMotion, cage: CageMotion, delta: f32, sin_t: f32, cos_t: f32) -> PocketForce {
-    let cp = params[VID].cage;
+    let cp = P.cage;
     let sc = sin_cos(delta);
     let s = sc.x;
     let c = sc.y;
-    let r = params[VID].pitch_radius + ball.dr;
+    let r = P.pitch_radius + ball.dr;
     let cage_disp = to_pocket(vec3<f32>(0.0, cage.y * cos_t - cage.z * sin_t, cage.y * sin_t + cage.z * cos_t), s, c);
     let cage_vel = to_pocket(vec3<f32>(0.0, cage.vy * cos_t - cage.vz * sin_t, cage.vy * sin_t + cage.vz * cos_t), s, c);
     let rel = vec3<f32>(ball.x, s * r - cage_disp.y, c * r - cage_disp.z);
@@ -54,7 +54,7 @@ fn pocket(ball: BallMotion, cage: CageMotion, delta: f32, sin_t: f32, cos_t: f32
     let v_axis = cage_vel + cage_spin(cage.phi_dot, axis_point);
     let rate = dot(n, vb - v_axis);
     let load = max(cp.pocket_stiffness * pen * sqrt(pen) + cp.pocket_damping * rate, 0.0);
-    let arm = n * params[VID].ball_radius;
+    let arm = n * P.ball_radius;
     let contact = rel + arm;
     let slip = vb + cross(wb, arm) - (cage_vel + cage_spin(cage.phi_dot, contact));
     let slip_t = slip - n * dot(slip, n);
@@ -75,7 +75,7 @@ struct LandForce {
 
 // land = (y, z, vy, vz, spin) of the guiding race.
 fn land(cage: CageMotion, ly: f32, lz: f32, lvy: f32, lvz: f32, lspin: f32) -> LandForce {
-    let cp = params[VID].cage;
+    let cp = P.cage;
     let ey = cage.y - ly;
     let ez = cage.z - lz;
     let e = sqrt(ey * ey + ez * ez);

@@ -3,7 +3,7 @@
 #define_import_path ballpass::contact
 
 #import ballpass::layout::GpuRace
-#import ballpass::bindings::{params, VID}
+#import ballpass::bindings::P
 #import ballpass::math::sin_cos
 #import ballpass::traction::mu_over_u
 #import ballpass::defect::PitContacts
@@ -40,7 +40,7 @@ struct ContactForce {
 }
 
 fn geometry(race: GpuRace, ball: BallMotion, rm: RaceMotion) -> ContactGeometry {
-    let pitch_radius = params[VID].pitch_radius;
+    let pitch_radius = P.pitch_radius;
     let u = rm.displacement;
     let a = pitch_radius + ball.dr - u.z;
     let ut = u.y;
@@ -79,14 +79,14 @@ fn traction(race: GpuRace, ball: BallMotion, rm: RaceMotion, g: ContactGeometry,
     let u_zero = race_at_ball - ball.velocity;
     let w = vec3<f32>(-rm.spin, 0.0, 0.0) - ball.omega;
     let groove = -g.r_bc;
-    let n = params[VID].strips;
-    let kind = params[VID].traction_kind;
-    var tc = params[VID].traction;
+    let n = P.strips;
+    let kind = P.traction_kind;
+    var tc = P.traction;
     var dpsi = 0.0;
     if n > 1u {
-        dpsi = semi_major * (params[VID].strip_position[1] - params[VID].strip_position[0]) / fd;
+        dpsi = semi_major * (P.strip_position[1] - P.strip_position[0]) / fd;
     }
-    let sc_first = sin_cos(semi_major * params[VID].strip_position[0] / fd);
+    let sc_first = sin_cos(semi_major * P.strip_position[0] / fd);
     let scd = sin_cos(dpsi);
     var sk = sc_first.x;
     var ck = sc_first.y;
@@ -98,7 +98,7 @@ fn traction(race: GpuRace, ball: BallMotion, rm: RaceMotion, g: ContactGeometry,
         let uu = u_zero + cross(w, d);
         let ut = uu - m * dot(uu, m);
         let speed = length(ut);
-        let fk = ut * (mu_over_u(kind, tc[0], tc[1], tc[2], tc[3], tc[4], speed) * load * params[VID].strip_weight[k]);
+        let fk = ut * (mu_over_u(kind, tc[0], tc[1], tc[2], tc[3], tc[4], speed) * load * P.strip_weight[k]);
         force += fk;
         moment += cross(d, fk);
         let sn = sk * scd.y + ck * scd.x;

@@ -1,5 +1,6 @@
 //! The `ballpass` command line.
 
+mod bench;
 mod case_args;
 mod ensemble;
 mod envelope;
@@ -46,6 +47,8 @@ pub enum Command {
     Envelope(envelope::Args),
     /// Many variants of a case in lockstep on the GPU (or lavapipe, or the CPU).
     Ensemble(ensemble::Args),
+    /// Throughput against ensemble size: GPU kernels vs CPU f64 and f32 on the same machine.
+    Bench(bench::Args),
 }
 
 /// Entry point of the binary.
@@ -63,6 +66,7 @@ pub fn main() -> ExitCode {
         Command::Simulate(a) => simulate::run(a),
         Command::Envelope(a) => envelope::run(a),
         Command::Ensemble(a) => ensemble::run(a),
+        Command::Bench(a) => bench::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

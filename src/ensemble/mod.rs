@@ -3,6 +3,7 @@
 //! CPU twin, with results comparable key by key with `simulate`.
 
 pub mod backend;
+pub mod bench;
 pub mod engine;
 pub mod files;
 pub mod plan;

@@ -1,0 +1,123 @@
+//! Throughput of the ensemble against its size, on the kernels (GPU or
+//! lavapipe), their CPU twin (f32) and the f64 reference, measured in the
+//! same run on the same machine.
+
+use std::time::Instant;
+
+use rayon::prelude::*;
+use serde::Serialize;
+
+use super::engine::{CpuTwin, Engine};
+use super::plan::Plan;
+use super::variant::Variant;
+use crate::config::{load_case, Case};
+use crate::integrate::Rk4;
+use crate::model::cost;
+
+/// One measurement.
+#[derive(Clone, Debug, Serialize)]
+pub struct Point {
+    pub backend: String,
+    pub variants: usize,
+    pub steps: u32,
+    pub seconds: f64,
+    pub ball_steps_per_second: f64,
+    /// Counted flops (model::cost) per second.
+    pub gflops: f64,
+}
+
+/// `v` healthy Table-1 bearings at speeds spread over 6000–15000 r/min.
+pub fn bench_cases(v: usize, steps: u32) -> Vec<Case> {
+    (0..v)
+        .map(|i| {
+            let rpm = 6000.0 + 9000.0 * (i as f64 + 0.5) / v as f64;
+            let dur = (steps as f64 + 1.0) * 1e-6;
+            load_case(
+                Some("niu2015"),
+                None,
+                &[
+                    format!("operating.shaft_rpm={rpm}"),
+                    "simulation.settle_s=0".into(),
+                    format!("simulation.duration_s={dur}"),
+                    "simulation.output_rate_hz=1000000".into(),
+                ],
+            )
+            .expect("bench case")
+        })
+        .collect()
+}
+
+/// Steps that keep one measurement near `budget` ball-steps.
+pub fn steps_for(variants: usize, budget: f64, min: u32, max: u32) -> u32 {
+    ((budget / (variants as f64 * 14.0)) as u32).clamp(min, max)
+}
+
+fn point(backend: &str, variants: usize, steps: u32, seconds: f64) -> Point {
+    let bs = variants as f64 * 14.0 * steps as f64 / seconds;
+    Point {
+        backend: backend.into(),
+        variants,
+        steps,
+        seconds,
+        ball_steps_per_second: bs,
+        gflops: bs * cost::flops_per_ball_step(11) as f64 * 1e-9,
+    }
+}
+
+/// The engine over `steps` steps of `v` variants (set-up excluded).
+pub fn measure_engine(engine: &mut dyn Engine, v: usize, steps: u32) -> Result<Point, String> {
+    let cases = bench_cases(v, steps);
+    let plan = Plan::new(&cases[0].simulation)?;
+    let variants: Vec<Variant> = cases.iter().map(|c| Variant::prepare(c, &plan)).collect::<Result<_, _>>().map_err(|e| e.to_string())?;
+    let params: Vec<_> = variants.iter().map(|x| x.gpu).collect();
+    let states: Vec<_> = variants.iter().map(|x| x.init.clone()).collect();
+    engine.load(&params, &states, &plan).map_err(|e| e.to_string())?;
+    // Warm-up dispatch (shader compilation, first touch of buffers).
+    let warm = engine.max_steps().min(steps).max(1);
+    engine.submit(0..warm, false).map_err(|e| e.to_string())?;
+    engine.collect().map_err(|e| e.to_string())?;
+    let t0 = Instant::now();
+    let mut s = warm;
+    let end = warm + steps;
+    while s < end {
+        let e = (s + engine.max_steps()).min(end);
+        engine.submit(s..e, false).map_err(|x| x.to_string())?;
+        if engine.pending() > 1 {
+            engine.collect().map_err(|x| x.to_string())?;
+        }
+        s = e;
+    }
+    while engine.pending() > 0 {
+        engine.collect().map_err(|x| x.to_string())?;
+    }
+    Ok(point(&engine.backend(), v, steps, t0.elapsed().as_secs_f64()))
+}
+
+/// The f64 reference: `v` independent RK4 integrations, variants in parallel.
+pub fn measure_f64(v: usize, steps: u32) -> Point {
+    let cases = bench_cases(v, steps);
+    let mut runs: Vec<_> = cases
+        .par_iter()
+        .map(|c| {
+            let p = crate::model::Params::from_case(c).expect("case");
+            let qs = crate::quasistatic::solve(&p, Default::default()).expect("qs");
+            let m = crate::model::Model::new(p.clone());
+            let y = qs.initial_state(&p, &m.layout);
+            let n = y.len();
+            (m, y, Rk4::new(n))
+        })
+        .collect();
+    let t0 = Instant::now();
+    runs.par_iter_mut().for_each(|(m, y, rk)| {
+        let mut f = |t: f64, y: &[f64], d: &mut [f64], _: bool| m.derivative(t, y, d, None);
+        for i in 0..steps {
+            rk.step(&mut f, i as f64 * 1e-6, 1e-6, y);
+        }
+    });
+    point("cpu-f64", v, steps, t0.elapsed().as_secs_f64())
+}
+
+pub fn measure_twin(v: usize, steps: u32) -> Result<Point, String> {
+    let mut t = CpuTwin::new();
+    measure_engine(&mut t, v, steps)
+}
