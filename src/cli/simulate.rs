@@ -28,10 +28,20 @@ pub struct Args {
     /// No progress bar.
     #[arg(long, short)]
     pub quiet: bool,
+    /// Where to run. The default, cpu, is the f64 reference and records every
+    /// series; auto or gpu run the case on the WGSL kernels (a hardware GPU,
+    /// else a CPU Vulkan device such as lavapipe), which record the summary
+    /// and the housing signal; cpu-f32 runs the kernels' CPU twin.
+    #[arg(long, value_enum, default_value = "cpu")]
+    pub backend: crate::config::Backend,
 }
 
 pub fn run(a: Args) -> Result<()> {
     let case = a.case.load()?;
+    let chosen = crate::ensemble::backend::requested(a.backend).map_err(anyhow::Error::msg)?;
+    if chosen != crate::config::Backend::Cpu {
+        return on_kernels(&a, case, chosen);
+    }
     let bar = if a.quiet { ProgressBar::hidden() } else { ProgressBar::new(1) };
     bar.set_style(
         ProgressStyle::with_template("{spinner} simulating [{bar:40}] {percent:>3}% {msg} eta {eta}")
@@ -71,5 +81,40 @@ pub fn run(a: Args) -> Result<()> {
     println!("  BPFO               {:>10.3} Hz dynamic, {:.3} Hz kinematic ({:+.3} %)", s.bpfo_hz_dynamic, s.bpfo_hz_kinematic, s.bpfo_relative_error_percent);
     println!("  BPFI               {:>10.3} Hz dynamic, {:.3} Hz kinematic ({:+.3} %)", s.bpfi_hz_dynamic, s.bpfi_hz_kinematic, s.bpfi_relative_error_percent);
     println!("  {} steps in {:.2} s ({:.3e} ball-steps/s)", s.steps, s.wall_seconds, s.ball_steps_per_second);
+    Ok(())
+}
+
+/// One case as a one-variant ensemble on the kernels.
+fn on_kernels(a: &Args, case: crate::config::Case, backend: crate::config::Backend) -> Result<()> {
+    let mut sel = crate::ensemble::select(backend).map_err(anyhow::Error::msg)?;
+    if !a.quiet {
+        eprintln!("backend {}: {} ({})", sel.backend, sel.adapter, sel.note);
+    }
+    let results = crate::ensemble::run_ensemble(std::slice::from_ref(&case), &mut sel, None, &mut |_| {}, &mut |_| {})
+        .map_err(anyhow::Error::msg)?;
+    let r = &results[0];
+    let Some(s) = &r.summary else {
+        anyhow::bail!("{}", r.diverged.clone().unwrap_or_default());
+    };
+    let mut v = serde_json::to_value(s)?;
+    v["adapter"] = serde_json::json!(sel.adapter);
+    if let Some(dir) = &a.out {
+        std::fs::create_dir_all(dir)?;
+        crate::io::write_atomic(&dir.join("case.toml"), case.to_toml_string().as_bytes())?;
+        crate::io::write_atomic(&dir.join("summary.json"), &serde_json::to_vec_pretty(&v)?)?;
+        let f = |x: &[f32]| x.iter().map(|&v| v as f64).collect::<Vec<f64>>();
+        crate::io::npy::write_f64(&dir.join("housing_acceleration_y.npy"), &f(&r.signal_y))?;
+        crate::io::npy::write_f64(&dir.join("housing_acceleration_z.npy"), &f(&r.signal_z))?;
+        if !a.quiet {
+            eprintln!("wrote summary.json and the housing signals to {} (the other series need --backend cpu)", dir.display());
+        }
+    }
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&v)?);
+    } else {
+        println!("{} at {} r/min on {}: orbit {:.3} rad/s, cage {:.3} rad/s, skidding {:+.3} %, BPFO {:.3} Hz ({:+.3} %), BPFI {:.3} Hz ({:+.3} %)",
+            s.preset, s.shaft_rpm, sel.backend, s.ball_orbit_speed_rad_s, s.cage_speed_rad_s, s.skidding_percent,
+            s.bpfo_hz_dynamic, s.bpfo_relative_error_percent, s.bpfi_hz_dynamic, s.bpfi_relative_error_percent);
+    }
     Ok(())
 }
