@@ -40,6 +40,19 @@ fn quasi_static_loads_balance_the_applied_load() {
 }
 
 #[test]
+fn larger_balls_carry_more_load_and_the_sum_still_balances() {
+    let c = case(&["bearing.ball_diameter_deviations_m=[1e-6,0,0,0,0,0,0,-1e-6,0,0,0,0,0,0]"]);
+    let s = solve(&Params::from_case(&c).unwrap(), Options::default()).unwrap();
+    let q: Vec<f64> = s.balls.iter().map(|b| b.inner_load_n).collect();
+    println!("inner loads: +1 µm ball {:.2} N, nominal {:.2} N, −1 µm ball {:.2} N", q[0], q[3], q[7]);
+    assert!(q[0] > 1.03 * q[3] && q[7] < 0.97 * q[3]);
+    let fa: f64 = s.balls.iter().map(|b| b.inner_load_n * b.inner_contact_angle_deg.to_radians().sin()).sum();
+    assert!((fa - 2000.0).abs() < 1e-5, "{fa}");
+    let e = load_case(Some("niu2015"), None, &["bearing.ball_diameter_deviations_m=[1e-6]".into()]).unwrap_err();
+    assert!(e.to_string().contains("one value per ball"), "{e}");
+}
+
+#[test]
 fn pure_axial_load_gives_identical_balls() {
     let c = case(&[]);
     let p = Params::from_case(&c).unwrap();

@@ -52,7 +52,8 @@ fn wgsl_f32_agrees_with_cpu_f64() {
     let cases = vec![
         case(&with(&[])),
         case(&with(&["defect.race=outer", "defect.angle_deg=100"])),
-        case(&with(&["defect.race=inner", "defect.angle_deg=100"])),
+        // Per-ball sizes within a tolerance class on this one.
+        case(&with(&["defect.race=inner", "defect.angle_deg=100", "bearing.ball_diameter_deviations_m=[1e-6,-5e-7,0,2e-7,0,0,-1e-6,0,3e-7,0,0,0,-2e-7,0]"])),
         case(&with(&["defect.race=ball", "defect.angle_deg=90", "operating.shaft_rpm=3000"])),
     ];
     let gpu = run_gpu(&cases, None, None);

@@ -48,7 +48,7 @@ fn rust_and_wgsl_layouts_agree() {
         balls, strips, traction_kind, guidance, defects, pad_a, pad_b, pad_c, pitch_radius, ball_radius, ball_mass,
         ball_inertia, inner, outer, traction, cage, inner_race_mass, housing_mass, housing_stiffness, housing_damping,
         shaft_speed, load_x, load_y, load_z, pitch_angle, free_contact_angle, shaft_step_hi, shaft_step_lo,
-        strip_position, strip_weight, defect,
+        strip_position, strip_weight, defect, ball_radius_offset,
     });
     check!(m, GpuCrossing { defect, entry_step, impact_step, peak_step, last_overlap, impact_frac, progress, peak });
     check!(m, GpuBall { y, c, turns, pad, sums, sums_c, crossing });

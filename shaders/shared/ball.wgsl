@@ -71,7 +71,7 @@ fn race_contact(inner: bool, ball: BallMotion, rm: RaceMotion, j: u32, theta: f3
         return RaceContact(force(race, ball, rm, g), no_probe());
     }
     let concave = !inner;
-    let r_b = P.ball_radius;
+    let r_b = P.ball_radius + ball.radius_offset;
     let cos_a = abs(g.normal.z);
     let r_c = g.centre_offset.z + (r_b - g.deflection) * g.normal.z;
     let r_race = r_c / cos_a;
@@ -157,6 +157,7 @@ fn ball_forces(j: u32, s: array<f32, 13>, has_spall: bool, b: Bodies) -> BallOut
     motion.dr = s[1];
     motion.velocity = vec3<f32>(s[3], r * theta_dot, s[4]);
     motion.omega = vec3<f32>(s[6], s[7], s[8]);
+    motion.radius_offset = P.ball_radius_offset[j];
     let il = to_local(b.inner_disp.y, b.inner_disp.z, sc);
     let ivl = to_local(b.inner_vel.y, b.inner_vel.z, sc);
     let inner = RaceMotion(vec3<f32>(b.inner_disp.x, il.x, il.y), vec3<f32>(b.inner_vel.x, ivl.x, ivl.y), P.shaft_speed);

@@ -13,6 +13,7 @@ struct BallMotion {
     dr: f32,
     velocity: vec3<f32>,
     omega: vec3<f32>,
+    radius_offset: f32,
 }
 
 struct RaceMotion {
@@ -55,7 +56,7 @@ fn geometry(race: GpuRace, ball: BallMotion, rm: RaceMotion) -> ContactGeometry 
     var g: ContactGeometry;
     g.r_bc = r_bc;
     g.distance = distance;
-    g.deflection = distance - race.free_distance;
+    g.deflection = distance - (race.free_distance - ball.radius_offset);
     g.normal = r_bc / distance;
     g.across = vec3<f32>(-er, 0.0, 0.0) + n_rho * ex;
     g.angle = ballpass::math::atan_acc(axial / radial);

@@ -79,6 +79,7 @@ struct GpuParams {
     strip_position: array<f32, 32>,
     strip_weight: array<f32, 32>,
     defect: array<GpuDefect, 4>,
+    ball_radius_offset: array<f32, 64>,
 }
 
 struct GpuCrossing {

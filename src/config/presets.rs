@@ -31,6 +31,7 @@ fn fig12_case() -> Case {
             poisson_ratio: 0.25,
             density_kg_m3: 7750.0,
             ball_race_damping_ns_m: 20.0,
+            ball_diameter_deviations_m: None,
         },
         cage: CageConfig {
             pocket_clearance_m: 0.1e-3,

@@ -34,6 +34,10 @@ pub struct BearingConfig {
     pub poisson_ratio: f64,
     pub density_kg_m3: f64,
     pub ball_race_damping_ns_m: f64,
+    /// Per ball (one value per ball): its diameter minus ball_diameter_m, the
+    /// scatter within a tolerance class. Absent: all balls nominal.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ball_diameter_deviations_m: Option<Vec<f64>>,
 }
 
 #[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq, Eq)]
@@ -309,6 +313,15 @@ impl BearingConfig {
         }
         positive("bearing.density_kg_m3", self.density_kg_m3)?;
         non_negative("bearing.ball_race_damping_ns_m", self.ball_race_damping_ns_m)?;
+        if let Some(d) = &self.ball_diameter_deviations_m {
+            if d.len() != self.balls as usize {
+                return Err(CaseError::range("bearing.ball_diameter_deviations_m", format!("{} values", d.len()), format!("needs one value per ball ({})", self.balls)));
+            }
+            let lim = 0.01 * self.ball_diameter_m;
+            if let Some(x) = d.iter().find(|x| !(x.abs() <= lim)) {
+                return Err(CaseError::range("bearing.ball_diameter_deviations_m", x, format!("each deviation must be finite and within ±{lim:e} m (1 % of D)")));
+            }
+        }
         Ok(())
     }
 }

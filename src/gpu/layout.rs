@@ -106,6 +106,8 @@ pub struct GpuParams {
     pub strip_position: [f32; MAX_STRIPS],
     pub strip_weight: [f32; MAX_STRIPS],
     pub defect: [GpuDefect; MAX_DEFECTS],
+    /// Per ball: radius minus D/2.
+    pub ball_radius_offset: [f32; MAX_BALLS],
 }
 
 /// One ball: state with its Kahan compensation, the orbit's whole turns,
@@ -274,6 +276,10 @@ pub fn gpu_params(p: &Params<f64>, step_s: f64) -> Result<GpuParams, String> {
             body_direction: [d.body_direction[0] as f32, d.body_direction[1] as f32, d.body_direction[2] as f32, 0.0],
         };
     }
+    let mut offsets = [0f32; MAX_BALLS];
+    for (o, &x) in offsets.iter_mut().zip(&p.ball_radius_offset) {
+        *o = x as f32;
+    }
     let step = p.shaft_speed * step_s;
     let hi = step as f32;
     Ok(GpuParams {
@@ -321,6 +327,7 @@ pub fn gpu_params(p: &Params<f64>, step_s: f64) -> Result<GpuParams, String> {
         strip_position: sp,
         strip_weight: sw,
         defect,
+        ball_radius_offset: offsets,
     })
 }
 
@@ -410,6 +417,7 @@ pub fn params_from_gpu(g: &GpuParams) -> Params<f32> {
         pitch_angle: g.pitch_angle,
         free_contact_angle: g.free_contact_angle,
         defects,
+        ball_radius_offset: g.ball_radius_offset[..balls].to_vec(),
         ball_slot,
         oriented,
     }

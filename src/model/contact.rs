@@ -15,6 +15,8 @@ pub struct BallMotion<T> {
     pub velocity: Vec3<T>,
     /// Inertial angular velocity.
     pub omega: Vec3<T>,
+    /// This ball's radius minus the nominal D/2 (its size within the tolerance class).
+    pub radius_offset: T,
 }
 
 /// A raceway's rigid motion seen from one ball's azimuth frame.
@@ -66,7 +68,7 @@ pub fn geometry<T: Real>(p: &Params<T>, race: &RaceParams<T>, ball: &BallMotion<
     ContactGeometry {
         r_bc,
         distance,
-        deflection: distance - race.free_distance,
+        deflection: distance - (race.free_distance - ball.radius_offset),
         normal,
         across,
         angle: (axial / radial).atan(),

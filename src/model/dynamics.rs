@@ -184,6 +184,7 @@ impl<T: Real> Model<T> {
             dr: s[ball::DR],
             velocity: Vec3::new(s[ball::VX], r * theta_dot, s[ball::VR]),
             omega: Vec3::new(s[ball::WX], s[ball::WT], s[ball::WR]),
+            radius_offset: p.ball_radius_offset[j],
         };
         let (it, ir) = to_local(b.inner[1], b.inner[2], sin_t, cos_t);
         let (ivt, ivr) = to_local(b.inner[4], b.inner[5], sin_t, cos_t);
@@ -277,9 +278,10 @@ impl<T: Real> Model<T> {
         }
         let concave = kind == RaceKind::Outer;
         let cos_a = g.normal.z.abs();
+        let r_b = p.ball_radius + ball.radius_offset;
         // Distance of the contact point from the race axis, and the race's
         // radius of curvature along the rolling direction (Meusnier).
-        let r_c = g.centre_offset.z + (p.ball_radius - g.deflection) * g.normal.z;
+        let r_c = g.centre_offset.z + (r_b - g.deflection) * g.normal.z;
         let r_race = r_c / cos_a;
         // The rolling direction in the contact's tangent plane.
         let e_t = Vec3::new(T::zero(), T::one(), T::zero());
@@ -306,7 +308,7 @@ impl<T: Real> Model<T> {
                     let Some(sd) = cx.spall else { continue };
                     let binormal = g.normal.cross(&tangent);
                     let (dn, dt, db) = (sd.dot(&g.normal), sd.dot(&tangent), sd.dot(&binormal));
-                    let half = d.half_width / p.ball_radius;
+                    let half = d.half_width / r_b;
                     if dn <= T::zero() || db.abs() > half.sin() {
                         continue;
                     }
@@ -315,7 +317,7 @@ impl<T: Real> Model<T> {
                     (defect::Surface::Ball { concave_race: concave }, dt.atan2(dn), half, rel_omega.dot(&binormal))
                 }
             };
-            let Some(pit) = defect::pit_contacts(surface, g.deflection, p.ball_radius, r_race, centre, half, d.depth, d.point_mass) else {
+            let Some(pit) = defect::pit_contacts(surface, g.deflection, r_b, r_race, centre, half, d.depth, d.point_mass) else {
                 continue;
             };
             let (f, loads) = contact::pitted_force(p, race, ball, rm, &g, &pit, tangent, rate);
@@ -351,7 +353,7 @@ impl<T: Real> Model<T> {
             let b = self.bodies(T::zero(), y);
             let (ot, or) = to_local(b.housing[0], b.housing[1], sin_t, cos_t);
             let rm = RaceMotion { displacement: Vec3::new(T::zero(), ot, or), velocity: Vec3::zeros(), spin: T::zero() };
-            let motion = BallMotion { x: s[ball::X], dr: s[ball::DR], velocity: Vec3::zeros(), omega: Vec3::zeros() };
+            let motion = BallMotion { x: s[ball::X], dr: s[ball::DR], velocity: Vec3::zeros(), omega: Vec3::zeros(), radius_offset: self.params.ball_radius_offset[j] };
             let e = contact::geometry(&self.params, &self.params.outer, &motion, &rm).normal;
             let w = Vec3::new(s[ball::WX] + s[ball::THETA_DOT], s[ball::WT], s[ball::WR]);
             let k = if w.norm() > T::zero() { w.normalize() } else { Vec3::new(T::one(), T::zero(), T::zero()) };

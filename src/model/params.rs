@@ -103,6 +103,8 @@ pub struct Params<T> {
     /// α0, rad.
     pub free_contact_angle: T,
     pub defects: Vec<DefectParams<T>>,
+    /// Per ball: radius minus D/2 (from `bearing.ball_diameter_deviations_m`).
+    pub ball_radius_offset: Vec<T>,
     /// Per ball: the orientation slot if a spall on it needs its attitude.
     pub ball_slot: Vec<Option<usize>>,
     pub oriented: usize,
@@ -250,6 +252,10 @@ impl Params<f64> {
             pitch_angle: g.ball_pitch_angle(),
             free_contact_angle: g.contact_angle,
             defects,
+            ball_radius_offset: match &case.bearing.ball_diameter_deviations_m {
+                Some(v) => v.iter().map(|d| 0.5 * d).collect(),
+                None => vec![0.0; g.balls],
+            },
             ball_slot,
             oriented,
         })
@@ -315,6 +321,7 @@ impl Params<f64> {
                     body_direction: d.body_direction.map(T::c),
                 })
                 .collect(),
+            ball_radius_offset: self.ball_radius_offset.iter().map(|&x| T::c(x)).collect(),
             ball_slot: self.ball_slot.clone(),
             oriented: self.oriented,
         }

@@ -143,8 +143,8 @@ impl<'a> Problem<'a> {
         RaceMotion { displacement: Vec3::new(disp[0], t, r), velocity: Vec3::zeros(), spin }
     }
 
-    fn motion(u: &DVector<f64>, j: usize) -> BallMotion<f64> {
-        BallMotion { x: u[2 * j], dr: u[2 * j + 1], velocity: Vec3::zeros(), omega: Vec3::zeros() }
+    fn motion(&self, u: &DVector<f64>, j: usize) -> BallMotion<f64> {
+        BallMotion { x: u[2 * j], dr: u[2 * j + 1], velocity: Vec3::zeros(), omega: Vec3::zeros(), radius_offset: self.p.ball_radius_offset[j] }
     }
 
     fn contact(&self, race: &RaceParams<f64>, b: &BallMotion<f64>, rm: &RaceMotion<f64>) -> (contact::ContactGeometry<f64>, f64) {
@@ -166,7 +166,7 @@ impl<'a> Problem<'a> {
         for j in 0..z {
             let theta = j as f64 * p.pitch_angle;
             let (s, c) = theta.sin_cos();
-            let b = Self::motion(u, j);
+            let b = self.motion(u, j);
             let (gi, qi) = self.contact(&p.inner, &b, &Self::race_motion(inner, s, c, p.shaft_speed));
             let (go, qo) = self.contact(&p.outer, &b, &Self::race_motion(housing, s, c, 0.0));
             let r = p.pitch_radius + b.dr;
@@ -178,7 +178,7 @@ impl<'a> Problem<'a> {
                 // M = I θ̇ ω_r e_θ keeps the spin axis turning with the orbit;
                 // outer-race control: friction at the outer contact supplies it.
                 moment = p.ball_inertia * orbit * spins[j][2];
-                let arm = p.ball_radius - go.deflection;
+                let arm = p.ball_radius + p.ball_radius_offset[j] - go.deflection;
                 let e = go.normal;
                 let fg = Vec3::new(e.z, 0.0, -e.x) * (moment / arm);
                 f += fg;
@@ -225,13 +225,14 @@ impl<'a> Problem<'a> {
         let (s, c) = theta.sin_cos();
         let inner = [u[2 * z], u[2 * z + 1], u[2 * z + 2]];
         let housing = [0.0, u[2 * z + 3], u[2 * z + 4]];
-        let b = Self::motion(u, j);
+        let b = self.motion(u, j);
         let (gi, qi) = self.contact(&p.inner, &b, &Self::race_motion(inner, s, c, p.shaft_speed));
         let (go, qo) = self.contact(&p.outer, &b, &Self::race_motion(housing, s, c, 0.0));
         let r = p.pitch_radius + b.dr;
         // Contact points relative to the ball centre: (D/2 − δ) ê.
-        let di = gi.normal * (p.ball_radius - gi.deflection.max(0.0));
-        let dor = go.normal * (p.ball_radius - go.deflection.max(0.0));
+        let rb = p.ball_radius + p.ball_radius_offset[j];
+        let di = gi.normal * (rb - gi.deflection.max(0.0));
+        let dor = go.normal * (rb - go.deflection.max(0.0));
         let axis = Vec3::new(-go.normal.z, 0.0, go.normal.x);
         // θ-component of axis × d.
         let cross_t = |d: &Vec3<f64>| axis.z * d.x - axis.x * d.z;
