@@ -2,6 +2,7 @@
 
 pub mod npy;
 pub mod plot;
+pub mod table;
 
 use std::path::Path;
 
