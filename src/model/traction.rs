@@ -113,7 +113,7 @@ mod tests {
 
     #[test]
     fn simple_curve_is_linear_then_flat() {
-        let t = Traction::Simple { mu_inf: 0.08, u_m: 1.0 };
+        let t = Traction::<f64>::Simple { mu_inf: 0.08, u_m: 1.0 };
         assert!((t.mu(0.5) - 0.04).abs() < 1e-15);
         assert!((t.mu(3.0) - 0.08).abs() < 1e-15);
         assert!((t.mu_over_u(0.0) - 0.08).abs() < 1e-15);
