@@ -1,0 +1,768 @@
+//! Batched envelope analysis: from vibration signals to fault frequencies
+//! and a diagnosis (Randall & Antoni, "Rolling element bearing
+//! diagnostics — A tutorial", MSSP 25, 2011).
+//!
+//! The chain, for each signal of a batch:
+//! 1. real FFT of the mean-removed signal (one realfft plan for all signals);
+//! 2. optional cepstral pre-whitening ([`super::whiten`]);
+//! 3. the demodulation band: fixed, or Antoni's fast kurtogram
+//!    ([`super::kurtogram`]) on the same spectrum;
+//! 4. band-pass and analytic signal at once: the band's bins, doubled and
+//!    shifted to baseband, through one complex inverse FFT of M ≥ 2× the
+//!    band's bins — so the squared envelope |z|² is computed decimated
+//!    (it is band-limited to the band's width) yet exact, at the record's
+//!    full resolution fs/N;
+//! 5. the squared envelope spectrum (SES): real FFT of |z|² − mean;
+//! 6. fault-frequency location, harmonics, sidebands, scores, diagnosis
+//!    ([`super::peaks`]).
+//!
+//! [`Analyzer`] holds the plans for one (length, fs, config) and a pool of
+//! per-thread work buffers; it is `Sync`, so one analyzer serves a rayon
+//! batch ([`Analyzer::analyze_batch`]) or a single signal
+//! ([`Analyzer::analyze`], [`analyze_signal`]).
+//!
+//! ```
+//! use ballpass::signal::envelope::{Analyzer, Band, EnvelopeConfig, FaultFrequencies};
+//! use ballpass::signal::synth::SynthConfig;
+//! let faults = FaultFrequencies { shaft_hz: 29.95, bpfo_hz: 107.36, bpfi_hz: 162.19, bsf_hz: 70.58, ftf_hz: 11.93 };
+//! let x = SynthConfig::outer(25_600.0, 1.0, 104.0).resonance(4_000.0, 0.1).snr_db(0.0).generate().signal;
+//! let cfg = EnvelopeConfig { band: Band::Fixed { lo_hz: 2_500.0, hi_hz: 6_000.0 }, ..Default::default() };
+//! let analyzer = Analyzer::new(x.len(), 25_600.0, cfg).unwrap();
+//! let report = analyzer.analyze(&x, &faults).unwrap();
+//! assert_eq!(report.diagnosis.to_string(), "outer");
+//! assert!((report.bpfo_hz().unwrap() - 104.0).abs() < 0.05);
+//! ```
+
+use std::sync::{Arc, Mutex};
+
+use rayon::prelude::*;
+use realfft::{RealFftPlanner, RealToComplex};
+use rustfft::num_complex::Complex;
+use rustfft::{Fft, FftPlanner};
+use serde::Serialize;
+
+use super::kurtogram::{fast_len, KurtogramPlan};
+use super::peaks::{self, Family, Line, LocatorScratch, LocatorSettings, SesView};
+pub use super::peaks::{Diagnosis, Fault};
+use crate::bearing::kinematics::KinematicFrequencies;
+use crate::bearing::Geometry;
+
+/// The bearing's fault frequencies for one operating point, Hz.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct FaultFrequencies {
+    pub shaft_hz: f64,
+    pub bpfo_hz: f64,
+    pub bpfi_hz: f64,
+    pub bsf_hz: f64,
+    pub ftf_hz: f64,
+}
+
+impl From<KinematicFrequencies> for FaultFrequencies {
+    fn from(k: KinematicFrequencies) -> Self {
+        Self { shaft_hz: k.shaft_hz, bpfo_hz: k.bpfo_hz, bpfi_hz: k.bpfi_hz, bsf_hz: k.bsf_hz, ftf_hz: k.ftf_hz }
+    }
+}
+
+impl FaultFrequencies {
+    /// Kinematic frequencies at the free contact angle.
+    pub fn from_geometry(geometry: &Geometry, shaft_hz: f64) -> Self {
+        KinematicFrequencies::at_free_angle(geometry, shaft_hz).into()
+    }
+
+    /// The highest fundamental the analysis searches (BPFO, BPFI or 2×BSF).
+    pub fn highest(&self) -> (&'static str, f64) {
+        [("BPFO", self.bpfo_hz), ("BPFI", self.bpfi_hz), ("2xBSF", 2.0 * self.bsf_hz)]
+            .into_iter()
+            .max_by(|a, b| a.1.total_cmp(&b.1))
+            .expect("three entries")
+    }
+
+    fn named(&self) -> [(&'static str, f64); 5] {
+        [("shaft", self.shaft_hz), ("BPFO", self.bpfo_hz), ("BPFI", self.bpfi_hz), ("BSF", self.bsf_hz), ("FTF", self.ftf_hz)]
+    }
+}
+
+/// The demodulation band.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Band {
+    /// Chosen per signal by the fast kurtogram.
+    Auto,
+    Fixed { lo_hz: f64, hi_hz: f64 },
+}
+
+impl std::str::FromStr for Band {
+    type Err = String;
+    /// `auto` or `LO:HI` in Hz.
+    fn from_str(s: &str) -> Result<Self, String> {
+        let s = s.trim();
+        if s.eq_ignore_ascii_case("auto") {
+            return Ok(Band::Auto);
+        }
+        let (lo, hi) = s.split_once(':').ok_or_else(|| format!("band `{s}`: expected `auto` or LO:HI in Hz, e.g. 2000:6000"))?;
+        let parse = |v: &str| v.trim().parse::<f64>().map_err(|_| format!("band `{s}`: `{v}` is not a number (expected LO:HI in Hz)"));
+        Ok(Band::Fixed { lo_hz: parse(lo)?, hi_hz: parse(hi)? })
+    }
+}
+
+/// How the analysis runs. `Default` is the usual choice.
+#[derive(Clone, Debug, PartialEq)]
+pub struct EnvelopeConfig {
+    pub band: Band,
+    /// Cepstral pre-whitening before band selection.
+    pub whiten: bool,
+    /// Relative search window around each kinematic frequency (skidding
+    /// moves real peaks by up to ~15 %).
+    pub search_window: f64,
+    /// Harmonics located per fault (1–20).
+    pub harmonics: usize,
+    /// Sideband orders located around the first three harmonics (0–4).
+    pub sidebands: usize,
+    /// Probability that noise alone makes a searched peak significant.
+    pub false_alarm: f64,
+    /// A family must score at least this much to be the diagnosis.
+    pub min_score: f64,
+    /// Narrowest band the kurtogram may choose; default: wide enough for the
+    /// highest fundamental's first two harmonics and shaft sidebands.
+    pub min_band_hz: Option<f64>,
+    /// Strongest lines reported when no fault frequencies are given.
+    pub strongest_lines: usize,
+}
+
+impl Default for EnvelopeConfig {
+    fn default() -> Self {
+        Self {
+            band: Band::Auto,
+            whiten: false,
+            search_window: 0.15,
+            harmonics: 5,
+            sidebands: 2,
+            false_alarm: 1e-3,
+            min_score: 6.0,
+            min_band_hz: None,
+            strongest_lines: 10,
+        }
+    }
+}
+
+/// Why a signal could not be analysed. Each names the problem and the range allowed.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum EnvelopeError {
+    #[error("the signal is empty: envelope analysis needs at least {min} samples")]
+    Empty { min: usize },
+    #[error("the signal has {len} samples: envelope analysis needs at least {min}")]
+    TooShort { len: usize, min: usize },
+    #[error("the analyzer was planned for {expected} samples but got {got}; make one analyzer per signal length")]
+    LengthMismatch { expected: usize, got: usize },
+    #[error("sample {index} is {value}: signals must be finite (no NaN or infinity)")]
+    NonFinite { index: usize, value: f64 },
+    #[error("the signal is constant ({value}): there is no vibration to demodulate")]
+    Constant { value: f64 },
+    #[error("sampling rate {fs} Hz: it must be a finite number > 0")]
+    SamplingRate { fs: f64 },
+    #[error("band {lo_hz}:{hi_hz} Hz is outside (0, {nyquist_hz}) Hz: choose 0 < LO < HI < fs/2 = {nyquist_hz} Hz")]
+    BandOutside { lo_hz: f64, hi_hz: f64, nyquist_hz: f64 },
+    #[error("band {lo_hz}:{hi_hz} Hz holds {bins} spectrum bins of {df_hz:.4} Hz; it needs at least {min_bins} (≥ {min_hz:.3} Hz wide)")]
+    BandTooNarrow { lo_hz: f64, hi_hz: f64, bins: usize, min_bins: usize, df_hz: f64, min_hz: f64 },
+    #[error("band {lo_hz}:{hi_hz} Hz is {width_hz:.1} Hz wide, but its envelope spectrum only reaches its width and {name} is searched up to {searched_hz:.1} Hz: widen the band to at least {searched_hz:.1} Hz")]
+    BandNarrowerThanFault { lo_hz: f64, hi_hz: f64, width_hz: f64, name: &'static str, searched_hz: f64 },
+    #[error("{name} = {value} Hz: fault frequencies must be finite and > 0")]
+    InvalidFault { name: &'static str, value: f64 },
+    #[error("{name} is searched up to {searched_hz:.1} Hz, at or above the Nyquist frequency {nyquist_hz} Hz of fs = {fs} Hz: sample above {needed_fs:.0} Hz (the envelope band must also be wider than that)")]
+    FaultAboveNyquist { name: &'static str, searched_hz: f64, nyquist_hz: f64, fs: f64, needed_fs: f64 },
+    #[error("{name} needs a demodulation band at least {needed_hz:.1} Hz wide (to show it, its second harmonic and shaft sidebands) but fs/2 is {nyquist_hz} Hz: sample faster, or give a fixed band (--band LO:HI) at least {min_hz:.1} Hz wide")]
+    NoBandWideEnough { name: &'static str, needed_hz: f64, nyquist_hz: f64, min_hz: f64 },
+    #[error("the record lasts {duration_s:.4} s ({len} samples at {fs} Hz, bins of {df_hz:.3} Hz): too short to resolve the shaft frequency {shaft_hz:.3} Hz and its cage frequency FTF {ftf_hz:.3} Hz; it needs at least {needed_s:.4} s ({needed_len} samples), four periods of the slower one")]
+    RecordTooShort { duration_s: f64, len: usize, fs: f64, df_hz: f64, shaft_hz: f64, ftf_hz: f64, needed_s: f64, needed_len: usize },
+    #[error("the demodulated band {lo_hz:.1}:{hi_hz:.1} Hz holds no energy (the signal has none there)")]
+    EmptyBand { lo_hz: f64, hi_hz: f64 },
+    #[error("{got} fault-frequency sets for {rows} signals: give 0 (no bearing), 1 (shared) or one per signal")]
+    FaultCount { got: usize, rows: usize },
+    #[error("invalid configuration: {0}")]
+    Config(String),
+}
+
+/// One located spectral line of the report.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct Peak {
+    /// BPFO, BPFI, BSF (its harmonic 2 is 2×BSF), FTF, shaft; sidebands as
+    /// `BPFI-1xshaft`, `BSF+1xFTF`; `line` for unlabelled lines (no bearing).
+    pub label: String,
+    pub harmonic: u32,
+    /// Sideband order: 0 for the carrier, ±m for ±m × the modulation.
+    pub sideband: i32,
+    pub freq_hz: f64,
+    /// Kinematic expectation (h × the kinematic value ± sidebands); null for unlabelled lines.
+    pub expected_hz: Option<f64>,
+    /// Amplitude of the line in the squared envelope (signal units²;
+    /// dimensionless when whitened).
+    pub amplitude: f64,
+    /// Peak over the local noise floor, dB.
+    pub snr_db: f64,
+    /// Above the significance level for the bins searched.
+    pub significant: bool,
+}
+
+/// Per-fault scores: dB above the significance level, summed over the
+/// family's harmonics plus half its sidebands; 0 means nothing beyond chance.
+#[derive(Clone, Copy, Debug, Serialize, PartialEq)]
+pub struct FaultScores {
+    pub outer: f64,
+    pub inner: f64,
+    pub ball: f64,
+}
+
+/// A located fundamental.
+#[derive(Clone, Copy, Debug, Serialize, PartialEq)]
+pub struct Located {
+    pub freq_hz: f64,
+    pub expected_hz: f64,
+    /// freq / expected − 1 (negative for the usual skidding).
+    pub deviation: f64,
+    pub snr_db: f64,
+    pub significant: bool,
+}
+
+/// The fundamentals located near the kinematic values.
+#[derive(Clone, Copy, Debug, Serialize, PartialEq)]
+pub struct LocatedFrequencies {
+    pub bpfo: Located,
+    pub bpfi: Located,
+    /// BSF, located from BSF and 2×BSF together.
+    pub bsf: Located,
+    pub ftf: Option<Located>,
+    pub shaft: Option<Located>,
+}
+
+/// The analysis of one signal.
+#[derive(Clone, Debug, Serialize)]
+pub struct Report {
+    pub band_hz: [f64; 2],
+    /// `fixed` or `kurtogram`.
+    pub band_source: &'static str,
+    /// Kurtogram level (log2 of the band count) when the band is automatic.
+    pub kurtogram_level: Option<f64>,
+    /// Spectral kurtosis of the demodulated band (0 for Gaussian noise).
+    pub kurtosis: f64,
+    pub whitened: bool,
+    /// SES bin spacing fs/N, Hz.
+    pub resolution_hz: f64,
+    pub peaks: Vec<Peak>,
+    /// `None` without fault frequencies.
+    pub fault_scores: Option<FaultScores>,
+    pub diagnosis: Diagnosis,
+    pub evidence: Vec<String>,
+    pub located: Option<LocatedFrequencies>,
+}
+
+impl Report {
+    fn significant(l: Option<Located>) -> Option<f64> {
+        l.filter(|l| l.significant).map(|l| l.freq_hz)
+    }
+    /// The located BPFO, if its line is significant (`bpfo_hz_envelope`).
+    pub fn bpfo_hz(&self) -> Option<f64> {
+        Self::significant(self.located.map(|l| l.bpfo))
+    }
+    /// The located BPFI, if significant.
+    pub fn bpfi_hz(&self) -> Option<f64> {
+        Self::significant(self.located.map(|l| l.bpfi))
+    }
+    /// The located BSF, if BSF or 2×BSF is significant.
+    pub fn bsf_hz(&self) -> Option<f64> {
+        Self::significant(self.located.map(|l| l.bsf))
+    }
+    /// The located FTF, if significant.
+    pub fn ftf_hz(&self) -> Option<f64> {
+        Self::significant(self.located.and_then(|l| l.ftf))
+    }
+}
+
+/// The squared envelope spectrum, for plots: amplitude per bin from 0 Hz.
+#[derive(Clone, Debug)]
+pub struct EnvelopeSpectrum {
+    pub df_hz: f64,
+    pub amplitude: Vec<f64>,
+}
+
+/// Plans for one demodulation band size.
+struct EnvelopePlan {
+    m: usize,
+    inverse: Arc<dyn Fft<f64>>,
+    ses: Arc<dyn RealToComplex<f64>>,
+}
+
+/// Per-thread buffers, reused from signal to signal.
+struct Workspace {
+    input: Vec<f64>,
+    spectrum: Vec<Complex<f64>>,
+    forward_scratch: Vec<Complex<f64>>,
+    band: Vec<Complex<f64>>,
+    complex_scratch: Vec<Complex<f64>>,
+    envelope: Vec<f64>,
+    ses_input: Vec<f64>,
+    ses: Vec<Complex<f64>>,
+    ses_scratch: Vec<Complex<f64>>,
+    power: Vec<f64>,
+    kurt_buffer: Vec<Complex<f64>>,
+    locator: LocatorScratch,
+}
+
+/// Plans and buffers for analysing signals of one length and sampling rate.
+pub struct Analyzer {
+    len: usize,
+    fs: f64,
+    cfg: EnvelopeConfig,
+    forward: Arc<dyn RealToComplex<f64>>,
+    kurtogram: Option<KurtogramPlan>,
+    fixed_bins: Option<(usize, usize)>,
+    /// Fixed band: one plan; automatic: one per kurtogram level.
+    plans: Vec<EnvelopePlan>,
+    pool: Mutex<Vec<Workspace>>,
+}
+
+impl std::fmt::Debug for Analyzer {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Analyzer").field("len", &self.len).field("fs", &self.fs).field("cfg", &self.cfg).finish_non_exhaustive()
+    }
+}
+
+/// Shortest signal accepted.
+pub const MIN_LEN: usize = 256;
+/// Fewest spectrum bins in a band.
+const MIN_BAND_BINS: usize = 16;
+/// Narrowest kurtogram bands, in bins.
+const MIN_KURTOGRAM_BINS: usize = 32;
+
+impl Analyzer {
+    /// Plans the analysis of `len`-sample signals at `fs` Hz.
+    pub fn new(len: usize, fs: f64, cfg: EnvelopeConfig) -> Result<Self, EnvelopeError> {
+        if len == 0 {
+            return Err(EnvelopeError::Empty { min: MIN_LEN });
+        }
+        if len < MIN_LEN {
+            return Err(EnvelopeError::TooShort { len, min: MIN_LEN });
+        }
+        if !(fs.is_finite() && fs > 0.0) {
+            return Err(EnvelopeError::SamplingRate { fs });
+        }
+        validate_config(&cfg)?;
+        let mut real_planner = RealFftPlanner::<f64>::new();
+        let mut planner = FftPlanner::<f64>::new();
+        let forward = real_planner.plan_fft_forward(len);
+        let df = fs / len as f64;
+        let nyquist = fs / 2.0;
+        let half = len / 2;
+        let plan_band = |bins: usize, planner: &mut FftPlanner<f64>, real_planner: &mut RealFftPlanner<f64>| {
+            let m = fast_len(2 * bins).max(64);
+            EnvelopePlan { m, inverse: planner.plan_fft_inverse(m), ses: real_planner.plan_fft_forward(m) }
+        };
+        let (kurtogram, fixed_bins, plans) = match cfg.band {
+            Band::Fixed { lo_hz, hi_hz } => {
+                if !(lo_hz.is_finite() && hi_hz.is_finite() && lo_hz > 0.0 && hi_hz < nyquist && lo_hz < hi_hz) {
+                    return Err(EnvelopeError::BandOutside { lo_hz, hi_hz, nyquist_hz: nyquist });
+                }
+                let lo = (lo_hz / df).ceil() as usize;
+                let hi = ((hi_hz / df).floor() as usize + 1).min(half);
+                let bins = hi.saturating_sub(lo);
+                if bins < MIN_BAND_BINS {
+                    return Err(EnvelopeError::BandTooNarrow {
+                        lo_hz,
+                        hi_hz,
+                        bins,
+                        min_bins: MIN_BAND_BINS,
+                        df_hz: df,
+                        min_hz: MIN_BAND_BINS as f64 * df,
+                    });
+                }
+                (None, Some((lo, hi)), vec![plan_band(bins, &mut planner, &mut real_planner)])
+            }
+            Band::Auto => {
+                let k = KurtogramPlan::new(len, fs, MIN_KURTOGRAM_BINS, &mut planner);
+                let plans = k.levels().iter().map(|l| plan_band(half.div_ceil(l.bands), &mut planner, &mut real_planner)).collect();
+                (Some(k), None, plans)
+            }
+        };
+        Ok(Self { len, fs, cfg, forward, kurtogram, fixed_bins, plans, pool: Mutex::new(Vec::new()) })
+    }
+
+    pub fn len(&self) -> usize {
+        self.len
+    }
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+    pub fn fs(&self) -> f64 {
+        self.fs
+    }
+    pub fn config(&self) -> &EnvelopeConfig {
+        &self.cfg
+    }
+
+    /// Analyses one signal against the bearing's fault frequencies.
+    pub fn analyze(&self, x: &[f64], faults: &FaultFrequencies) -> Result<Report, EnvelopeError> {
+        self.with_workspace(|ws| self.run(ws, x, Some(faults), false)).map(|r| r.0)
+    }
+
+    /// Analyses one signal without fault frequencies: band, kurtosis and the
+    /// strongest SES lines; the diagnosis is `unknown`.
+    pub fn analyze_without_bearing(&self, x: &[f64]) -> Result<Report, EnvelopeError> {
+        self.with_workspace(|ws| self.run(ws, x, None, false)).map(|r| r.0)
+    }
+
+    /// As [`Analyzer::analyze`], also returning the SES (for plots).
+    pub fn analyze_with_spectrum(&self, x: &[f64], faults: Option<&FaultFrequencies>) -> Result<(Report, EnvelopeSpectrum), EnvelopeError> {
+        self.with_workspace(|ws| self.run(ws, x, faults, true)).map(|(r, s)| (r, s.expect("requested")))
+    }
+
+    /// Analyses a batch in parallel (rayon). `faults` holds 0 sets (no
+    /// bearing), 1 (shared by all rows) or one per row.
+    pub fn analyze_batch(&self, rows: &[&[f64]], faults: &[FaultFrequencies]) -> Vec<Result<Report, EnvelopeError>> {
+        if faults.len() > 1 && faults.len() != rows.len() {
+            let e = EnvelopeError::FaultCount { got: faults.len(), rows: rows.len() };
+            return rows.iter().map(|_| Err(e.clone())).collect();
+        }
+        rows.par_iter()
+            .enumerate()
+            .map(|(i, row)| {
+                let f = match faults.len() {
+                    0 => None,
+                    1 => Some(&faults[0]),
+                    _ => Some(&faults[i]),
+                };
+                self.with_workspace(|ws| self.run(ws, row, f, false)).map(|r| r.0)
+            })
+            .collect()
+    }
+
+    fn with_workspace<T>(&self, f: impl FnOnce(&mut Workspace) -> T) -> T {
+        let popped = self.pool.lock().unwrap_or_else(|p| p.into_inner()).pop();
+        let mut ws = popped.unwrap_or_else(|| self.workspace());
+        let out = f(&mut ws);
+        self.pool.lock().unwrap_or_else(|p| p.into_inner()).push(ws);
+        out
+    }
+
+    fn workspace(&self) -> Workspace {
+        let m = self.plans.iter().map(|p| p.m).max().unwrap_or(64);
+        let inv_scratch = self.plans.iter().map(|p| p.inverse.get_inplace_scratch_len()).max().unwrap_or(0);
+        let kurt_scratch = self.kurtogram.as_ref().map(|k| k.scratch_len()).unwrap_or(0);
+        let ses_scratch = self.plans.iter().map(|p| p.ses.get_scratch_len()).max().unwrap_or(0);
+        let zero = Complex::new(0.0, 0.0);
+        Workspace {
+            input: vec![0.0; self.len],
+            spectrum: self.forward.make_output_vec(),
+            forward_scratch: self.forward.make_scratch_vec(),
+            band: vec![zero; m],
+            complex_scratch: vec![zero; inv_scratch.max(kurt_scratch)],
+            envelope: vec![0.0; m],
+            ses_input: vec![0.0; m],
+            ses: vec![zero; m / 2 + 1],
+            ses_scratch: vec![zero; ses_scratch],
+            power: vec![0.0; m / 2 + 1],
+            kurt_buffer: vec![zero; self.kurtogram.as_ref().map(|k| k.buffer_len()).unwrap_or(0)],
+            locator: LocatorScratch::default(),
+        }
+    }
+
+    fn locator_settings(&self) -> LocatorSettings {
+        LocatorSettings {
+            search_window: self.cfg.search_window,
+            harmonics: self.cfg.harmonics,
+            sidebands: self.cfg.sidebands,
+            false_alarm: self.cfg.false_alarm,
+            min_score: self.cfg.min_score,
+        }
+    }
+
+    /// Narrowest band that shows the highest fundamental, its 2nd harmonic
+    /// and shaft sidebands.
+    fn min_band_hz(&self, faults: Option<&FaultFrequencies>) -> f64 {
+        let df = self.fs / self.len as f64;
+        if let Some(m) = self.cfg.min_band_hz {
+            return m;
+        }
+        match faults {
+            Some(f) => 2.0 * (1.0 + self.cfg.search_window) * f.highest().1 + 2.0 * f.shaft_hz,
+            None => (self.fs / 128.0).max(64.0 * df),
+        }
+    }
+
+    fn check_faults(&self, f: &FaultFrequencies) -> Result<(), EnvelopeError> {
+        for (name, value) in f.named() {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(EnvelopeError::InvalidFault { name, value });
+            }
+        }
+        let nyquist = self.fs / 2.0;
+        let (name, top) = f.highest();
+        let searched = top * (1.0 + self.cfg.search_window);
+        if searched >= nyquist {
+            return Err(EnvelopeError::FaultAboveNyquist { name, searched_hz: searched, nyquist_hz: nyquist, fs: self.fs, needed_fs: 2.0 * searched });
+        }
+        let duration = self.len as f64 / self.fs;
+        let slowest = f.shaft_hz.min(f.ftf_hz);
+        let needed = 4.0 / slowest;
+        if duration < needed {
+            return Err(EnvelopeError::RecordTooShort {
+                duration_s: duration,
+                len: self.len,
+                fs: self.fs,
+                df_hz: self.fs / self.len as f64,
+                shaft_hz: f.shaft_hz,
+                ftf_hz: f.ftf_hz,
+                needed_s: needed,
+                needed_len: (needed * self.fs).ceil() as usize,
+            });
+        }
+        match self.cfg.band {
+            Band::Fixed { lo_hz, hi_hz } => {
+                if hi_hz - lo_hz <= searched {
+                    return Err(EnvelopeError::BandNarrowerThanFault { lo_hz, hi_hz, width_hz: hi_hz - lo_hz, name, searched_hz: searched });
+                }
+            }
+            Band::Auto => {
+                let need = self.min_band_hz(Some(f));
+                if need > nyquist {
+                    return Err(EnvelopeError::NoBandWideEnough { name, needed_hz: need, nyquist_hz: nyquist, min_hz: searched });
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The whole chain for one signal.
+    fn run(&self, ws: &mut Workspace, x: &[f64], faults: Option<&FaultFrequencies>, want_ses: bool) -> Result<(Report, Option<EnvelopeSpectrum>), EnvelopeError> {
+        if x.is_empty() {
+            return Err(EnvelopeError::Empty { min: MIN_LEN });
+        }
+        if x.len() != self.len {
+            return Err(EnvelopeError::LengthMismatch { expected: self.len, got: x.len() });
+        }
+        if let Some(f) = faults {
+            self.check_faults(f)?;
+        }
+        // One pass: finiteness, range, mean.
+        let (mut lo, mut hi, mut sum) = (f64::INFINITY, f64::NEG_INFINITY, 0.0);
+        for (i, &v) in x.iter().enumerate() {
+            if !v.is_finite() {
+                return Err(EnvelopeError::NonFinite { index: i, value: v });
+            }
+            lo = lo.min(v);
+            hi = hi.max(v);
+            sum += v;
+        }
+        if hi - lo <= 1e-12 * hi.abs().max(lo.abs()) {
+            return Err(EnvelopeError::Constant { value: x[0] });
+        }
+        let mean = sum / x.len() as f64;
+        for (d, &v) in ws.input.iter_mut().zip(x) {
+            *d = v - mean;
+        }
+        self.forward
+            .process_with_scratch(&mut ws.input, &mut ws.spectrum, &mut ws.forward_scratch)
+            .expect("buffers sized by the plan");
+        if self.cfg.whiten {
+            super::whiten::whiten(&mut ws.spectrum);
+        }
+
+        let df = self.fs / self.len as f64;
+        let (plan_index, (b0, b1), level) = match (self.fixed_bins, &self.kurtogram) {
+            (Some(bins), _) => (0, bins, None),
+            (None, Some(k)) => {
+                let min_band = self.min_band_hz(faults);
+                let kg = k.compute(&ws.spectrum, min_band, &mut ws.kurt_buffer, &mut ws.complex_scratch).ok_or_else(|| {
+                    let (name, top) = faults.map(|f| f.highest()).unwrap_or(("the band", 0.0));
+                    EnvelopeError::NoBandWideEnough { name, needed_hz: min_band, nyquist_hz: self.fs / 2.0, min_hz: top * (1.0 + self.cfg.search_window) }
+                })?;
+                (kg.best.level_index, kg.best.bins, Some(kg.best.level))
+            }
+            (None, None) => unreachable!("a band mode is always planned"),
+        };
+        let plan = &self.plans[plan_index];
+        let m = plan.m;
+        let nb = b1 - b0;
+
+        // Band-pass + analytic signal: the band's bins ×2/N at baseband.
+        let scale = 2.0 / self.len as f64;
+        let band = &mut ws.band[..m];
+        for (d, s) in band.iter_mut().zip(&ws.spectrum[b0..b1]) {
+            *d = s * scale;
+        }
+        band[nb..].fill(Complex::new(0.0, 0.0));
+        if ws.complex_scratch.len() < plan.inverse.get_inplace_scratch_len() {
+            ws.complex_scratch.resize(plan.inverse.get_inplace_scratch_len(), Complex::new(0.0, 0.0));
+        }
+        plan.inverse.process_with_scratch(band, &mut ws.complex_scratch);
+
+        // Squared envelope, its moments (spectral kurtosis), mean removed.
+        let env = &mut ws.envelope[..m];
+        let (mut m2, mut m4) = (0.0, 0.0);
+        for (e, z) in env.iter_mut().zip(band.iter()) {
+            let p = z.norm_sqr();
+            *e = p;
+            m2 += p;
+            m4 += p * p;
+        }
+        let band_hz = [b0 as f64 * df, b1 as f64 * df];
+        if m2 <= 0.0 {
+            return Err(EnvelopeError::EmptyBand { lo_hz: band_hz[0], hi_hz: band_hz[1] });
+        }
+        let kurtosis = (m4 / m as f64) / (m2 / m as f64).powi(2) - 2.0;
+        let env_mean = m2 / m as f64;
+        env.iter_mut().for_each(|e| *e -= env_mean);
+
+        // SES.
+        let ses_in = &mut ws.ses_input[..m];
+        ses_in.copy_from_slice(env);
+        let ses = &mut ws.ses[..m / 2 + 1];
+        plan.ses.process_with_scratch(ses_in, ses, &mut ws.ses_scratch).expect("buffers sized by the plan");
+        let power = &mut ws.power[..m / 2 + 1];
+        for (p, c) in power.iter_mut().zip(ses.iter()) {
+            *p = c.norm_sqr();
+        }
+        let view = SesView {
+            complex: ses,
+            power,
+            envelope: env,
+            df,
+            fs_env: self.fs * m as f64 / self.len as f64,
+            amp_scale: 2.0 / m as f64,
+            max_bin: (nb - 1).min(m / 2 - 1),
+        };
+
+        let settings = self.locator_settings();
+        let mut report = Report {
+            band_hz,
+            band_source: if level.is_some() { "kurtogram" } else { "fixed" },
+            kurtogram_level: level,
+            kurtosis,
+            whitened: self.cfg.whiten,
+            resolution_hz: df,
+            peaks: Vec::new(),
+            fault_scores: None,
+            diagnosis: Diagnosis::Unknown,
+            evidence: Vec::new(),
+            located: None,
+        };
+        match faults {
+            Some(f) => self.locate(&view, f, &settings, &mut ws.locator, &mut report),
+            None => {
+                for l in view.strongest(self.cfg.strongest_lines, &settings, &mut ws.locator) {
+                    report.peaks.push(peak("line", 1, 0, &l, None));
+                }
+                report.evidence.push(
+                    "no fault frequencies given: a diagnosis needs the bearing and the shaft speed (--bearing and --shaft-hz)".into(),
+                );
+            }
+        }
+        let spectrum = want_ses.then(|| EnvelopeSpectrum {
+            df_hz: df,
+            amplitude: ses.iter().take(view.max_bin + 1).map(|c| c.norm() * view.amp_scale).collect(),
+        });
+        Ok((report, spectrum))
+    }
+
+    fn locate(&self, view: &SesView, f: &FaultFrequencies, s: &LocatorSettings, scratch: &mut LocatorScratch, report: &mut Report) {
+        let ftf = view.single(f.ftf_hz, s, scratch);
+        let shaft = view.single(f.shaft_hz, s, scratch);
+        // Ball sidebands sit at ±FTF: the located one if it shows, else the kinematic one.
+        let (ftf_hz, ftf_r) = match ftf {
+            Some(l) if l.significant() => (l.freq_hz, 2),
+            _ => (f.ftf_hz, 2 + (0.05 * f.ftf_hz / view.df).ceil() as usize),
+        };
+        let mut families = vec![
+            view.family(Fault::Outer, f.bpfo_hz, None, s, scratch),
+            view.family(Fault::Inner, f.bpfi_hz, Some(("shaft", f.shaft_hz, 2)), s, scratch),
+            view.family(Fault::Ball, f.bsf_hz, Some(("FTF", ftf_hz, ftf_r)), s, scratch),
+        ];
+        peaks::resolve_claims(&mut families, view.df);
+        peaks::score(&mut families);
+        let (diagnosis, evidence) = peaks::diagnose(&families, s.min_score);
+
+        for fam in &families {
+            for (i, l) in fam.harmonics.iter().enumerate() {
+                let h = i as u32 + 1;
+                report.peaks.push(peak(fam.fault.label(), h, 0, l, Some(h as f64 * fam.kinematic_hz)));
+            }
+            for (h, order, l, expected) in &fam.sidebands {
+                if l.significant() {
+                    let label = format!("{}{}{}x{}", fam.fault.label(), if *order < 0 { '-' } else { '+' }, order.abs(), fam.modulation_label);
+                    report.peaks.push(peak(&label, *h, *order, l, Some(*expected)));
+                }
+            }
+        }
+        if let Some(l) = ftf {
+            report.peaks.push(peak("FTF", 1, 0, &l, Some(f.ftf_hz)));
+        }
+        if let Some(l) = shaft {
+            report.peaks.push(peak("shaft", 1, 0, &l, Some(f.shaft_hz)));
+        }
+        let located = |fam: &Family| {
+            let first = fam.harmonics.first();
+            let strongest = fam.harmonics.iter().take(if fam.fault == Fault::Ball { 2 } else { 1 }).max_by(|a, b| a.excess_db.total_cmp(&b.excess_db));
+            Located {
+                freq_hz: fam.fundamental_hz,
+                expected_hz: fam.kinematic_hz,
+                deviation: fam.deviation(),
+                snr_db: strongest.or(first).map(|l| l.snr_db).unwrap_or(f64::NEG_INFINITY),
+                significant: strongest.is_some_and(|l| l.significant()),
+            }
+        };
+        let single = |l: Option<Line>, expected: f64| {
+            l.map(|l| Located { freq_hz: l.freq_hz, expected_hz: expected, deviation: l.freq_hz / expected - 1.0, snr_db: l.snr_db, significant: l.significant() })
+        };
+        report.located = Some(LocatedFrequencies {
+            bpfo: located(&families[0]),
+            bpfi: located(&families[1]),
+            bsf: located(&families[2]),
+            ftf: single(ftf, f.ftf_hz),
+            shaft: single(shaft, f.shaft_hz),
+        });
+        report.fault_scores = Some(FaultScores { outer: families[0].score, inner: families[1].score, ball: families[2].score });
+        report.diagnosis = diagnosis;
+        report.evidence = evidence;
+    }
+}
+
+fn peak(label: &str, harmonic: u32, sideband: i32, l: &Line, expected_hz: Option<f64>) -> Peak {
+    Peak {
+        label: label.to_string(),
+        harmonic,
+        sideband,
+        freq_hz: l.freq_hz,
+        expected_hz,
+        amplitude: l.amplitude,
+        snr_db: l.snr_db,
+        significant: l.significant(),
+    }
+}
+
+fn validate_config(c: &EnvelopeConfig) -> Result<(), EnvelopeError> {
+    let bad = |m: String| Err(EnvelopeError::Config(m));
+    if !(c.search_window > 0.0 && c.search_window <= 0.5) {
+        return bad(format!("search window {} must be in (0, 0.5] (relative; 0.15 = ±15 %)", c.search_window));
+    }
+    if !(1..=20).contains(&c.harmonics) {
+        return bad(format!("harmonics {} must be in 1..=20", c.harmonics));
+    }
+    if c.sidebands > 4 {
+        return bad(format!("sidebands {} must be in 0..=4", c.sidebands));
+    }
+    if !(c.false_alarm > 0.0 && c.false_alarm < 0.5) {
+        return bad(format!("false-alarm probability {} must be in (0, 0.5)", c.false_alarm));
+    }
+    if !(c.min_score.is_finite() && c.min_score >= 0.0) {
+        return bad(format!("minimum score {} must be finite and ≥ 0", c.min_score));
+    }
+    if let Some(m) = c.min_band_hz {
+        if !(m.is_finite() && m > 0.0) {
+            return bad(format!("minimum band {m} Hz must be finite and > 0"));
+        }
+    }
+    Ok(())
+}
+
+/// One signal, one call: plans an [`Analyzer`] and analyses `x`. For many
+/// signals of the same length, keep an `Analyzer` instead.
+pub fn analyze_signal(x: &[f64], fs: f64, faults: &FaultFrequencies, cfg: EnvelopeConfig) -> Result<Report, EnvelopeError> {
+    Analyzer::new(x.len(), fs, cfg)?.analyze(x, faults)
+}

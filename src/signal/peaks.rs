@@ -1,0 +1,781 @@
+//! Fault frequencies in a squared envelope spectrum (SES): location to a
+//! small fraction of a bin, harmonics, sidebands, scores and a diagnosis.
+//!
+//! **Location.** The strongest bin of the search window (±15 % around the
+//! kinematic value by default, after normalising by the local noise floor)
+//! is refined in two steps:
+//! 1. Candan's three-bin interpolator (IEEE SPL 2011, with the tan/atan
+//!    bias correction), exact for a pure tone under the rectangular window;
+//! 2. a phase tracker: the squared envelope is demodulated at that
+//!    frequency, summed over short windows, and the unwrapped phase from the
+//!    first window to the last gives the mean frequency over the record.
+//!    Noise then enters only through the two end windows, and for a
+//!    jittered (slipping) impulse train the result is the realised mean
+//!    rate, which a spectral peak of the random-walk-broadened line is not.
+//!    The window length is chosen from the measured phase diffusion and the
+//!    line's SNR (short enough to follow the random walk, long enough that
+//!    the phase does not slip).
+//!
+//! For a sharp line the harmonics carry h times the phase information, so
+//! consistent harmonics are combined with the fundamental, weighted by the
+//! inverse of their predicted variance.
+//!
+//! **Significance.** The noise floor is the median of the neighbouring bins
+//! over ln 2 (the mean of an exponential periodogram bin, robust to lines).
+//! A line's energy is the SES power summed over ±n bins around its peak,
+//! over the floor; with n the best of 1, 2, 4, 8, 16 (a slipping train's
+//! harmonics broaden as h²). Noise alone sums to a Gamma(2n+1) variable, so
+//! a line searched over W positions is significant if its energy exceeds
+//! the level noise exceeds with probability α (default 10⁻³) over the W
+//! positions and the widths tried. Its *excess* is the dB above that level.
+//!
+//! **Scores and diagnosis.** A family's score is the sum of the excesses of
+//! its harmonics plus half those of its sidebands (±shaft for the inner race,
+//! ±FTF for balls). A line two families both explain goes to the family
+//! whose fundamental deviates least from its kinematic value. A family
+//! scores only if its fundamental (or, for balls, BSF or 2×BSF) is
+//! significant and its own. The diagnosis is the family with the highest
+//! score above `min_score`, else `none`.
+
+use rustfft::num_complex::Complex;
+use serde::Serialize;
+
+/// The three localized faults a squared envelope spectrum can show.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Fault {
+    Outer,
+    Inner,
+    Ball,
+}
+
+impl Fault {
+    pub const ALL: [Fault; 3] = [Fault::Outer, Fault::Inner, Fault::Ball];
+    pub fn label(self) -> &'static str {
+        match self {
+            Fault::Outer => "BPFO",
+            Fault::Inner => "BPFI",
+            Fault::Ball => "BSF",
+        }
+    }
+    pub fn name(self) -> &'static str {
+        match self {
+            Fault::Outer => "outer",
+            Fault::Inner => "inner",
+            Fault::Ball => "ball",
+        }
+    }
+}
+
+/// What the spectrum shows.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Diagnosis {
+    Outer,
+    Inner,
+    Ball,
+    /// No fault family above the score threshold.
+    None,
+    /// No fault frequencies were given (no bearing): no diagnosis possible.
+    Unknown,
+}
+
+impl From<Fault> for Diagnosis {
+    fn from(f: Fault) -> Self {
+        match f {
+            Fault::Outer => Diagnosis::Outer,
+            Fault::Inner => Diagnosis::Inner,
+            Fault::Ball => Diagnosis::Ball,
+        }
+    }
+}
+
+impl std::fmt::Display for Diagnosis {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Diagnosis::Outer => "outer",
+            Diagnosis::Inner => "inner",
+            Diagnosis::Ball => "ball",
+            Diagnosis::None => "none",
+            Diagnosis::Unknown => "unknown",
+        })
+    }
+}
+
+/// The squared envelope and its spectrum, as the locator reads them.
+pub(crate) struct SesView<'a> {
+    /// SES bins E[j], j = 0..=M/2, of the M-sample squared envelope.
+    pub complex: &'a [Complex<f64>],
+    /// |E[j]|².
+    pub power: &'a [f64],
+    /// The squared envelope, mean removed (M samples over the whole record).
+    pub envelope: &'a [f64],
+    /// Bin spacing fs/N, Hz.
+    pub df: f64,
+    /// Sampling rate of `envelope`.
+    pub fs_env: f64,
+    /// |E|·amp_scale is the amplitude of a line in the squared envelope.
+    pub amp_scale: f64,
+    /// Last bin with envelope content (the band's width).
+    pub max_bin: usize,
+}
+
+/// Settings of the locator (from `EnvelopeConfig`).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct LocatorSettings {
+    pub search_window: f64,
+    pub harmonics: usize,
+    pub sidebands: usize,
+    pub false_alarm: f64,
+    pub min_score: f64,
+}
+
+/// One measured spectral line.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Line {
+    pub bin: usize,
+    pub freq_hz: f64,
+    pub amplitude: f64,
+    /// Peak power over the local noise floor, dB.
+    pub snr_db: f64,
+    /// dB above the significance level (negative: not significant).
+    pub excess_db: f64,
+    /// Predicted variance of `freq_hz` when phase-tracked.
+    pub var_hz2: f64,
+    pub tracked: bool,
+    /// Line power over ±8 bins over the floor (linear): the SNR the tracker sees.
+    pub snr_total: f64,
+    /// Phase diffusion measured by the tracker, rad²/s (NaN: unknown).
+    pub diffusion: f64,
+}
+
+impl Line {
+    pub fn significant(&self) -> bool {
+        self.excess_db > 0.0
+    }
+}
+
+/// A fault family located in the SES.
+#[derive(Clone, Debug)]
+pub(crate) struct Family {
+    pub fault: Fault,
+    pub kinematic_hz: f64,
+    /// Best estimate of the fault's fundamental (BPFO, BPFI or BSF).
+    pub fundamental_hz: f64,
+    /// Harmonic h at index h − 1.
+    pub harmonics: Vec<Line>,
+    pub owned: Vec<bool>,
+    /// (harmonic, order ±m, line, expected Hz).
+    pub sidebands: Vec<(u32, i32, Line, f64)>,
+    pub modulation_label: &'static str,
+    pub score: f64,
+}
+
+impl Family {
+    fn fundamental_significant(&self) -> bool {
+        let ok = |h: usize| self.harmonics.get(h).is_some_and(|l| l.significant()) && self.owned.get(h).copied().unwrap_or(false);
+        ok(0) || (self.fault == Fault::Ball && ok(1))
+    }
+    /// Relative deviation of the located fundamental from the kinematic one.
+    pub fn deviation(&self) -> f64 {
+        self.fundamental_hz / self.kinematic_hz - 1.0
+    }
+}
+
+/// Reusable buffers of the locator.
+#[derive(Default)]
+pub(crate) struct LocatorScratch {
+    median: Vec<f64>,
+    /// (bins summed, positions searched) → threshold, linear.
+    thresholds: std::collections::HashMap<(usize, usize), f64>,
+    sums: Vec<Complex<f64>>,
+    windows: Vec<Complex<f64>>,
+}
+
+/// Phase-tracker sub-blocks: window sums are built from these.
+const MAX_SUB_BLOCKS: usize = 1024;
+/// Per-window SNR the tracker needs to trust the phase (10 dB).
+const MIN_WINDOW_SNR: f64 = 10.0;
+
+/// Widths (±n bins) tried for a line's energy.
+const ENERGY_WIDTHS: [usize; 5] = [1, 2, 4, 8, 16];
+
+/// Q(m, x) = P(Gamma(m, 1) > x) for integer m: e^(−x) Σ_{i<m} x^i / i!.
+fn gamma_tail(m: usize, x: f64) -> f64 {
+    let mut term = 1.0;
+    let mut sum = 1.0;
+    for i in 1..m {
+        term *= x / i as f64;
+        sum += term;
+    }
+    (-x).exp() * sum
+}
+
+/// The energy (in floor units) that the sum of `bins` noise bins exceeds
+/// with probability `p`.
+pub(crate) fn gamma_threshold(bins: usize, p: f64) -> f64 {
+    let (mut lo, mut hi) = (0.0, bins as f64 + 10.0);
+    while gamma_tail(bins, hi) > p {
+        hi *= 2.0;
+    }
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if gamma_tail(bins, mid) > p {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+impl<'a> SesView<'a> {
+    /// Mean noise power near bin `k`: median of the neighbours / ln 2.
+    /// Bins on each side of `k` that the floor leaves out (the line's own).
+    fn exclusion(k: usize) -> usize {
+        ((k / 8).max(24) / 8).max(3)
+    }
+
+    fn floor(&self, k: usize, scratch: &mut LocatorScratch) -> f64 {
+        let half = (k / 8).max(24);
+        let excl = Self::exclusion(k);
+        let hi_lim = self.max_bin.min(self.power.len() - 1);
+        let v = &mut scratch.median;
+        v.clear();
+        let lo = k.saturating_sub(half).max(1);
+        if k > excl {
+            v.extend_from_slice(&self.power[lo..(k - excl).max(lo)]);
+        }
+        if k + excl < hi_lim {
+            v.extend_from_slice(&self.power[k + excl + 1..=(k + half).min(hi_lim)]);
+        }
+        if v.len() < 8 {
+            // Too close to the edges for a neighbourhood: use the whole usable spectrum.
+            v.clear();
+            v.extend_from_slice(&self.power[1..=hi_lim.max(1)]);
+        }
+        let mid = v.len() / 2;
+        let (_, m, _) = v.select_nth_unstable_by(mid, |a, b| a.total_cmp(b));
+        (*m / std::f64::consts::LN_2).max(f64::MIN_POSITIVE)
+    }
+
+    /// Sub-bin offset of a peak at bin k (Candan 2011, bias-corrected).
+    fn candan(&self, k: usize) -> f64 {
+        if k == 0 || k + 1 >= self.complex.len() {
+            return 0.0;
+        }
+        let (a, b, c) = (self.complex[k - 1], self.complex[k], self.complex[k + 1]);
+        let den = b * 2.0 - a - c;
+        if den.norm_sqr() == 0.0 {
+            return 0.0;
+        }
+        let r = ((a - c) / den).re;
+        let m = self.envelope.len() as f64;
+        let pi_m = std::f64::consts::PI / m;
+        ((pi_m.tan() * r).atan() / pi_m).clamp(-0.5, 0.5)
+    }
+
+    /// SES power over ±`n` bins around `k`, in units of `floor`.
+    fn energy(&self, k: usize, n: usize, floor: f64) -> f64 {
+        let hi_lim = self.max_bin.min(self.power.len() - 1);
+        self.power[k.saturating_sub(n).max(1)..=(k + n).min(hi_lim)].iter().sum::<f64>() / floor
+    }
+
+    /// Measures the line at bin `k`, found by searching `searched` positions.
+    fn measure(&self, k: usize, searched: usize, alpha: f64, scratch: &mut LocatorScratch) -> Line {
+        let floor = self.floor(k, scratch);
+        let snr = self.power[k] / floor;
+        let snr_db = 10.0 * snr.max(1e-30).log10();
+        let excl = Self::exclusion(k);
+        let widths: Vec<usize> = ENERGY_WIDTHS.iter().copied().filter(|&n| n <= excl).collect();
+        let mut excess_db = f64::NEG_INFINITY;
+        for &n in &widths {
+            let key = (2 * n + 1, searched * widths.len());
+            let thr = *scratch.thresholds.entry(key).or_insert_with(|| gamma_threshold(key.0, alpha / key.1 as f64));
+            excess_db = excess_db.max(10.0 * (self.energy(k, n, floor) / thr).max(1e-30).log10());
+        }
+        let d = self.candan(k);
+        let x = std::f64::consts::PI * d;
+        // The rectangular window loses sinc(δ) of a tone between bins.
+        let gain = if x.abs() < 1e-9 { 1.0 } else { x / x.sin() };
+        Line {
+            bin: k,
+            freq_hz: (k as f64 + d) * self.df,
+            amplitude: self.complex[k].norm() * self.amp_scale * gain,
+            snr_db,
+            excess_db,
+            var_hz2: 0.0,
+            tracked: false,
+            snr_total: (self.energy(k, 8, floor) - 17.0).max(0.0),
+            diffusion: f64::NAN,
+        }
+    }
+
+    /// The `count` strongest local maxima (over the local floor) in [lo, hi],
+    /// best first.
+    fn candidates_in(&self, lo: usize, hi: usize, count: usize, scratch: &mut LocatorScratch) -> Vec<usize> {
+        let lo = lo.max(2);
+        let hi = hi.min(self.max_bin.saturating_sub(2)).min(self.power.len().saturating_sub(3));
+        if lo > hi {
+            return Vec::new();
+        }
+        // The floor slopes across wide windows: interpolate it from three points.
+        let mid = (lo + hi) / 2;
+        let (f0, f1, f2) = (self.floor(lo, scratch), self.floor(mid, scratch), self.floor(hi, scratch));
+        let floor_at = |j: usize| {
+            if j <= mid {
+                let t = if mid > lo { (j - lo) as f64 / (mid - lo) as f64 } else { 0.0 };
+                f0 + t * (f1 - f0)
+            } else {
+                let t = (j - mid) as f64 / (hi - mid).max(1) as f64;
+                f1 + t * (f2 - f1)
+            }
+        };
+        let p = self.power;
+        let mut maxima: Vec<(usize, f64)> =
+            (lo..=hi).filter(|&j| p[j] > p[j - 1] && p[j] >= p[j + 1]).map(|j| (j, p[j] / floor_at(j))).collect();
+        if maxima.is_empty() {
+            // A monotonic window: its larger end.
+            let j = if p[lo] / floor_at(lo) >= p[hi] / floor_at(hi) { lo } else { hi };
+            return vec![j];
+        }
+        maxima.sort_by(|a, b| b.1.total_cmp(&a.1));
+        maxima.truncate(count);
+        maxima.into_iter().map(|m| m.0).collect()
+    }
+
+    /// How well the harmonics of `f0` stand out: Σ over harmonics 1..=count
+    /// of the dB above the floor (0 for bins below it), plus, for a modulated
+    /// family, the weaker of the two sidebands ±`modulation_hz`. A carrier
+    /// beats its own sidebands here: their harmonics are higher-order
+    /// sidebands, and only the carrier has strong lines on both sides.
+    fn comb(&self, f0: f64, count: usize, modulation_hz: Option<f64>, scratch: &mut LocatorScratch) -> f64 {
+        let db_at = |centre: f64, scratch: &mut LocatorScratch| {
+            let r = 1 + (0.002 * centre / self.df).ceil() as usize;
+            self.best_near(centre, r).map(|k| 10.0 * (self.power[k] / self.floor(k, scratch)).max(1.0).log10())
+        };
+        let mut total = 0.0;
+        for h in 1..=count {
+            let Some(db) = db_at(h as f64 * f0, scratch) else { break };
+            total += db;
+        }
+        if let Some(fm) = modulation_hz.filter(|&fm| fm > 0.0 && f0 > fm) {
+            let lower = db_at(f0 - fm, scratch).unwrap_or(0.0);
+            let upper = db_at(f0 + fm, scratch).unwrap_or(0.0);
+            total += lower.min(upper);
+        }
+        total
+    }
+
+    /// Strongest bin within ±r of `centre` (small windows: raw power).
+    fn best_near(&self, centre: f64, r: usize) -> Option<usize> {
+        let c = (centre / self.df).round();
+        if !(c.is_finite() && c >= 0.0) {
+            return None;
+        }
+        let c = c as usize;
+        let lo = c.saturating_sub(r).max(2);
+        let hi = (c + r).min(self.max_bin.saturating_sub(2)).min(self.power.len().saturating_sub(3));
+        if lo > hi {
+            return None;
+        }
+        (lo..=hi).max_by(|&a, &b| self.power[a].total_cmp(&self.power[b]))
+    }
+
+    /// Refines a significant line with the phase tracker (see the module
+    /// docs). Returns the line with `freq_hz`, `var_hz2` and `tracked` set;
+    /// `tracked` stays false when the line is too weak or too diffuse.
+    ///
+    /// `modulation_hz`: a known amplitude modulation of the line (shaft for
+    /// the inner race, FTF for balls). Its sidebands sit ±f from the line, so
+    /// windows shorter than 2/f would let them wobble the phase (and, with
+    /// sidebands stronger than the carrier, slip it): windows stay longer.
+    ///
+    /// `diffusion`: the phase diffusion if already known (a harmonic's is h²
+    /// times the fundamental's); otherwise measured from this line.
+    fn track(&self, line: Line, modulation_hz: Option<f64>, diffusion: Option<f64>, scratch: &mut LocatorScratch) -> Line {
+        let m = self.envelope.len();
+        let sub_blocks = {
+            let mut b = MAX_SUB_BLOCKS;
+            while b > 16 && b * 4 > m {
+                b /= 2;
+            }
+            b
+        };
+        if m < sub_blocks * 4 {
+            return line;
+        }
+        let snr_total = line.snr_total;
+        if !(snr_total.is_finite() && snr_total > 4.0 * MIN_WINDOW_SNR) {
+            return line;
+        }
+        let fc = line.freq_hz;
+        sub_block_sums(self.envelope, self.fs_env, fc, sub_blocks, &mut scratch.sums);
+        let sums = &scratch.sums;
+        let duration = m as f64 / self.fs_env;
+        let start = |b: usize| b * m / sub_blocks;
+
+        // Phase diffusion D (rad²/s) from non-overlapping windows, less the noise.
+        let per = (sub_blocks as f64 / (snr_total / MIN_WINDOW_SNR).clamp(8.0, (sub_blocks / 4) as f64)).round().max(1.0) as usize;
+        let je = sub_blocks / per;
+        let w = &mut scratch.windows;
+        w.clear();
+        w.extend((0..je).map(|j| sums[j * per..(j + 1) * per].iter().sum::<Complex<f64>>()));
+        let incs: Vec<f64> = w.windows(2).map(|p| (p[1] * p[0].conj()).arg()).collect();
+        let mean = incs.iter().sum::<f64>() / incs.len() as f64;
+        let var_inc = incs.iter().map(|d| (d - mean).powi(2)).sum::<f64>() / incs.len() as f64;
+        // Noise alone gives je/snr; only what exceeds it by two standard
+        // errors of a variance estimate counts as diffusion, so that a
+        // coherent line is not mistaken for a wandering one.
+        let noise = je as f64 / snr_total * (1.0 + 2.0 * (2.0 / (incs.len().max(2) - 1) as f64).sqrt());
+        let measured = ((var_inc - noise).max(0.0)) / (2.0 * duration * per as f64 / sub_blocks as f64);
+        let diffusion = diffusion.unwrap_or(measured);
+
+        // Short enough windows to follow the walk, long enough against noise;
+        // J windows per record, overlapping by 3/4.
+        let walk = 2.0 * diffusion * duration;
+        // (walk/J: the variance a window's phase wanders; J/snr: its noise.)
+        let j_need = walk.max((walk * snr_total).sqrt());
+        let max_windows = match modulation_hz {
+            Some(f) if f > 0.0 => (duration * f / 2.0).floor().clamp(4.0, (sub_blocks / 4) as f64),
+            _ => (sub_blocks / 4) as f64,
+        };
+        // Never so short that noise could slip the phase by a cycle.
+        let j = j_need.clamp(4.0, max_windows.min(snr_total / MIN_WINDOW_SNR).max(4.0));
+        let len = ((sub_blocks as f64 / j).round() as usize).clamp(1, sub_blocks);
+        let j = sub_blocks as f64 / len as f64;
+        let step = (len / 4).max(1);
+        w.clear();
+        let mut first_t = 0.0;
+        let mut last_t = 0.0;
+        let mut s = 0;
+        while s + len <= sub_blocks {
+            w.push(sums[s..s + len].iter().sum());
+            let t = (start(s) + start(s + len) - 1) as f64 / 2.0 / self.fs_env;
+            if s == 0 {
+                first_t = t;
+            }
+            last_t = t;
+            s += step;
+        }
+        let span = last_t - first_t;
+        if w.len() < 2 || span <= 0.0 {
+            return line;
+        }
+        let phase: f64 = w.windows(2).map(|p| (p[1] * p[0].conj()).arg()).sum();
+        let f = fc + phase / (std::f64::consts::TAU * span);
+        let trackable = j_need <= max_windows && snr_total / j >= MIN_WINDOW_SNR;
+        // A slip or a lock on a neighbour moves the estimate by whole cycles
+        // (1/T); within the line's own width (HWHM = D/2π) a broad line's
+        // Candan estimate is no better, so only jumps beyond both are refused.
+        if (f - fc).abs() > 3.0 * self.df + 2.0 * diffusion / std::f64::consts::TAU {
+            return line;
+        }
+        let var = (walk / j + j / snr_total) / (std::f64::consts::TAU * span).powi(2);
+        Line { freq_hz: f, var_hz2: var.max(1e-18), tracked: trackable, diffusion, ..line }
+    }
+
+    /// Locates one family (outer, inner or ball).
+    pub fn family(
+        &self,
+        fault: Fault,
+        kinematic_hz: f64,
+        modulation: Option<(&'static str, f64, usize)>,
+        s: &LocatorSettings,
+        scratch: &mut LocatorScratch,
+    ) -> Family {
+        let w = s.search_window;
+        let window = |f: f64| ((f * (1.0 - w) / self.df).floor() as usize, (f * (1.0 + w) / self.df).ceil() as usize);
+        // Candidates: the strongest peaks of the fundamental's window, and of
+        // the second harmonic's (a weak fundamental; 2×BSF for balls). The
+        // one whose harmonic comb stands out best wins, so that a sideband
+        // stronger than its carrier, or a stray line, is not taken for it.
+        let comb_harmonics = if fault == Fault::Ball { 4 } else { 3 };
+        let f_mod = modulation.map(|m| m.1);
+        let mut best: Option<(f64, usize, usize, usize)> = None; // (comb, bin, order, window bins)
+        for order in [1usize, 2] {
+            let (lo, hi) = window(order as f64 * kinematic_hz);
+            for k in self.candidates_in(lo, hi, 4, scratch) {
+                let f0 = (k as f64 + self.candan(k)) * self.df / order as f64;
+                let c = self.comb(f0, comb_harmonics, f_mod, scratch);
+                if best.is_none_or(|b| c > b.0) {
+                    best = Some((c, k, order, hi - lo + 1));
+                }
+            }
+        }
+        let mut family = Family {
+            fault,
+            kinematic_hz,
+            fundamental_hz: kinematic_hz,
+            harmonics: Vec::new(),
+            owned: Vec::new(),
+            sidebands: Vec::new(),
+            modulation_label: modulation.map(|m| m.0).unwrap_or(""),
+            score: 0.0,
+        };
+        let Some((_, k, order, bins)) = best else { return family };
+        let duration = self.envelope.len() as f64 / self.fs_env;
+        let max_hz = self.max_bin as f64 * self.df;
+        // The harmonics of the winning candidate.
+        let f_cand = (k as f64 + self.candan(k)) * self.df / order as f64;
+        for h in 1..=s.harmonics {
+            if h == order {
+                family.harmonics.push(self.measure(k, bins, s.false_alarm, scratch));
+                continue;
+            }
+            let expected = h as f64 * f_cand;
+            if expected >= max_hz {
+                break;
+            }
+            let r = 2 + (0.002 * expected / self.df).ceil() as usize;
+            let Some(kh) = self.best_near(expected, r) else { break };
+            family.harmonics.push(self.measure(kh, 2 * r + 1, s.false_alarm, scratch));
+        }
+        // Reference: the stronger of the first two harmonics (balls and weak
+        // fundamentals show 2× best); tracked, it gives the phase diffusion.
+        let reference = (0..family.harmonics.len().min(2))
+            .filter(|&i| family.harmonics[i].significant())
+            .max_by(|&a, &b| family.harmonics[a].snr_total.total_cmp(&family.harmonics[b].snr_total));
+        let mut f0 = f_cand;
+        let (mut num, mut den) = (0.0, 0.0);
+        if let Some(ri) = reference {
+            let hr = (ri + 1) as f64;
+            let line = self.track(family.harmonics[ri], f_mod, None, scratch);
+            family.harmonics[ri] = line;
+            f0 = line.freq_hz / hr;
+            let base_var = line.var_hz2 / (hr * hr);
+            if line.tracked {
+                num = f0 / base_var;
+                den = 1.0 / base_var;
+                // Inverse-variance combination of the consistent harmonics:
+                // tracked ones, and, while the train is coherent at that
+                // harmonic (phase walk h²·2DT < 1 rad²), Candan's estimate
+                // with its Cramér–Rao variance.
+                let walk = 2.0 * line.diffusion / (hr * hr) * duration;
+                for i in 0..family.harmonics.len() {
+                    if i == ri || !family.harmonics[i].significant() {
+                        continue;
+                    }
+                    let hf = (i + 1) as f64;
+                    let l = self.track(family.harmonics[i], f_mod, Some(line.diffusion * (hf / hr).powi(2)), scratch);
+                    family.harmonics[i] = l;
+                    let estimate = if l.tracked {
+                        Some((l.freq_hz / hf, l.var_hz2 / (hf * hf)))
+                    } else if hf * hf * walk < 1.0 && l.snr_total > 0.0 {
+                        let var = 6.0 / ((std::f64::consts::TAU * duration).powi(2) * l.snr_total);
+                        Some((l.freq_hz / hf, var / (hf * hf)))
+                    } else {
+                        None
+                    };
+                    if let Some((fh, vh)) = estimate {
+                        if (fh - f0).abs() <= 3.0 * (base_var + vh).sqrt() {
+                            num += fh / vh;
+                            den += 1.0 / vh;
+                        }
+                    }
+                }
+            }
+        }
+        if den > 0.0 {
+            f0 = num / den;
+        }
+        family.fundamental_hz = f0;
+        family.owned = vec![true; family.harmonics.len()];
+
+        if let Some((_, f_mod, r)) = modulation {
+            for (hi, carrier) in family.harmonics.iter().enumerate().take(3) {
+                if !carrier.significant() {
+                    continue;
+                }
+                let h = hi as u32 + 1;
+                for m in 1..=s.sidebands as i32 {
+                    for sign in [-1, 1] {
+                        let order = sign * m;
+                        let centre = h as f64 * f0 + order as f64 * f_mod;
+                        if centre <= 2.0 * self.df {
+                            continue;
+                        }
+                        if let Some(k) = self.best_near(centre, r) {
+                            let line = self.measure(k, 2 * r + 1, s.false_alarm, scratch);
+                            family.sidebands.push((h, order, line, h as f64 * kinematic_hz + order as f64 * f_mod));
+                        }
+                    }
+                }
+            }
+        }
+        family
+    }
+
+    /// Locates a single line (FTF, shaft) near `kinematic_hz`.
+    pub fn single(&self, kinematic_hz: f64, s: &LocatorSettings, scratch: &mut LocatorScratch) -> Option<Line> {
+        let w = s.search_window;
+        let (lo, hi) = ((kinematic_hz * (1.0 - w) / self.df).floor() as usize, (kinematic_hz * (1.0 + w) / self.df).ceil() as usize);
+        let k = *self.candidates_in(lo, hi, 1, scratch).first()?;
+        let line = self.measure(k, hi - lo + 1, s.false_alarm, scratch);
+        Some(if line.significant() { self.track(line, None, None, scratch) } else { line })
+    }
+
+    /// The strongest lines of the whole SES (no bearing known), best first.
+    pub fn strongest(&self, count: usize, s: &LocatorSettings, scratch: &mut LocatorScratch) -> Vec<Line> {
+        let hi = self.max_bin.saturating_sub(2).min(self.power.len().saturating_sub(3));
+        let mut maxima: Vec<usize> = (2..=hi).filter(|&k| self.power[k] > self.power[k - 1] && self.power[k] >= self.power[k + 1]).collect();
+        // Medians only for the strongest few candidates.
+        maxima.sort_by(|&a, &b| self.power[b].total_cmp(&self.power[a]));
+        maxima.truncate(count.saturating_mul(5).max(20));
+        let searched = hi.saturating_sub(1);
+        let mut lines: Vec<Line> = maxima.into_iter().map(|k| self.measure(k, searched, s.false_alarm, scratch)).filter(|l| l.significant()).collect();
+        lines.sort_by(|a, b| b.snr_db.total_cmp(&a.snr_db));
+        lines.truncate(count);
+        lines
+    }
+}
+
+/// Sums of e[n]·exp(−i2πf n/fs) over `blocks` consecutive sub-blocks.
+/// Four interleaved phasors keep the recurrence off the critical path; each
+/// sub-block restarts from an exact phasor so rounding cannot accumulate.
+fn sub_block_sums(e: &[f64], fs: f64, f: f64, blocks: usize, out: &mut Vec<Complex<f64>>) {
+    let m = e.len();
+    let theta = -std::f64::consts::TAU * f / fs;
+    let rot4 = Complex::from_polar(1.0, 4.0 * theta);
+    out.clear();
+    for b in 0..blocks {
+        let (a, z) = (b * m / blocks, (b + 1) * m / blocks);
+        let mut p = [Complex::from_polar(1.0, theta * a as f64); 4];
+        for (j, pj) in p.iter_mut().enumerate().skip(1) {
+            *pj = Complex::from_polar(1.0, theta * (a + j) as f64);
+        }
+        let mut acc = [Complex::new(0.0, 0.0); 4];
+        let chunk = &e[a..z];
+        let mut quads = chunk.chunks_exact(4);
+        for q in &mut quads {
+            for j in 0..4 {
+                acc[j] += p[j] * q[j];
+                p[j] *= rot4;
+            }
+        }
+        for (j, &v) in quads.remainder().iter().enumerate() {
+            acc[j] += p[j] * v;
+        }
+        out.push(acc[0] + acc[1] + acc[2] + acc[3]);
+    }
+}
+
+/// Gives each line that two families both explain to the family whose
+/// fundamental is significant and deviates least from its kinematic value.
+pub(crate) fn resolve_claims(families: &mut [Family], df: f64) {
+    let n = families.len();
+    for a in 0..n {
+        for b in 0..n {
+            if a == b {
+                continue;
+            }
+            for ha in 0..families[a].harmonics.len() {
+                let la = families[a].harmonics[ha];
+                if !la.significant() || !families[a].owned[ha] {
+                    continue;
+                }
+                for hb in 0..families[b].harmonics.len() {
+                    let lb = families[b].harmonics[hb];
+                    if !lb.significant() || !families[b].owned[hb] {
+                        continue;
+                    }
+                    let tol = 2.0 * df + 1e-3 * la.freq_hz;
+                    if (la.freq_hz - lb.freq_hz).abs() > tol {
+                        continue;
+                    }
+                    let (fa, fb) = (families[a].fundamental_significant(), families[b].fundamental_significant());
+                    let a_wins = match (fa, fb) {
+                        (true, false) => true,
+                        (false, true) => false,
+                        _ => families[a].deviation().abs() <= families[b].deviation().abs(),
+                    };
+                    if a_wins {
+                        families[b].owned[hb] = false;
+                    } else {
+                        families[a].owned[ha] = false;
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// Scores each family (see the module docs).
+pub(crate) fn score(families: &mut [Family]) {
+    for f in families.iter_mut() {
+        if !f.fundamental_significant() {
+            f.score = 0.0;
+            continue;
+        }
+        let carriers: f64 = f.harmonics.iter().zip(&f.owned).filter(|(_, o)| **o).map(|(l, _)| l.excess_db.max(0.0)).sum();
+        let owned_carrier = |h: u32| f.owned.get(h as usize - 1).copied().unwrap_or(false);
+        let sides: f64 = f.sidebands.iter().filter(|(h, _, _, _)| owned_carrier(*h)).map(|(_, _, l, _)| l.excess_db.max(0.0)).sum();
+        f.score = carriers + 0.5 * sides;
+    }
+}
+
+/// The diagnosis and its evidence.
+pub(crate) fn diagnose(families: &[Family], min_score: f64) -> (Diagnosis, Vec<String>) {
+    let mut evidence = Vec::new();
+    for f in families {
+        let sig: Vec<String> = f
+            .harmonics
+            .iter()
+            .enumerate()
+            .filter(|(i, l)| l.significant() && f.owned[*i])
+            .map(|(i, l)| format!("{}×{:.1} dB", i + 1, l.snr_db))
+            .collect();
+        let sides = f.sidebands.iter().filter(|(_, _, l, _)| l.significant()).count();
+        evidence.push(format!(
+            "{}: {} at {:.3} Hz (kinematic {:.3} Hz, {:+.2} %); significant harmonics [{}]; {} significant {} sidebands; score {:.1}",
+            f.fault.name(),
+            f.fault.label(),
+            f.fundamental_hz,
+            f.kinematic_hz,
+            100.0 * f.deviation(),
+            sig.join(", "),
+            sides,
+            if f.modulation_label.is_empty() { "-" } else { f.modulation_label },
+            f.score
+        ));
+    }
+    let best = families.iter().max_by(|a, b| a.score.total_cmp(&b.score));
+    match best {
+        Some(b) if b.score >= min_score => {
+            evidence.insert(0, format!("{} fault: score {:.1} ≥ {:.1}", b.fault.name(), b.score, min_score));
+            (b.fault.into(), evidence)
+        }
+        Some(b) => {
+            evidence.insert(0, format!("no fault: best score {:.1} ({}) < {:.1}", b.score, b.fault.name(), min_score));
+            (Diagnosis::None, evidence)
+        }
+        None => (Diagnosis::None, evidence),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn gamma_threshold_matches_known_tails() {
+        // One bin: exponential tail, x = ln(1/p).
+        assert!((gamma_threshold(1, 1e-3) - 1000f64.ln()).abs() < 1e-9);
+        // Three bins: Q(3, x) = e^−x (1 + x + x²/2).
+        let x = gamma_threshold(3, 1e-4);
+        assert!(((-x).exp() * (1.0 + x + x * x / 2.0) - 1e-4).abs() < 1e-12);
+        assert!(gamma_threshold(33, 1e-3) > gamma_threshold(3, 1e-3));
+    }
+
+    #[test]
+    fn sub_block_sums_match_direct_evaluation() {
+        let e: Vec<f64> = (0..1003).map(|i| ((i as f64) * 0.37).sin() + 0.1 * i as f64).collect();
+        let mut out = Vec::new();
+        sub_block_sums(&e, 1000.0, 123.4, 7, &mut out);
+        for (b, s) in out.iter().enumerate() {
+            let (a, z) = (b * e.len() / 7, (b + 1) * e.len() / 7);
+            let direct: Complex<f64> = (a..z).map(|n| Complex::from_polar(e[n], -std::f64::consts::TAU * 123.4 * n as f64 / 1000.0)).sum();
+            assert!((s - direct).norm() < 1e-9 * direct.norm().max(1.0), "{b}: {s} vs {direct}");
+        }
+    }
+}
