@@ -159,7 +159,7 @@ pub enum EnvelopeError {
     Constant { value: f64 },
     #[error("sampling rate {fs} Hz: it must be a finite number > 0")]
     SamplingRate { fs: f64 },
-    #[error("band {lo_hz}:{hi_hz} Hz is outside (0, {nyquist_hz}) Hz: choose 0 < LO < HI < fs/2 = {nyquist_hz} Hz")]
+    #[error("band {lo_hz}:{hi_hz} Hz is not inside (0, {nyquist_hz}) Hz with LO < HI: choose 0 < LO < HI < fs/2 = {nyquist_hz} Hz")]
     BandOutside { lo_hz: f64, hi_hz: f64, nyquist_hz: f64 },
     #[error("band {lo_hz}:{hi_hz} Hz holds {bins} spectrum bins of {df_hz:.4} Hz; it needs at least {min_bins} (≥ {min_hz:.3} Hz wide)")]
     BandTooNarrow { lo_hz: f64, hi_hz: f64, bins: usize, min_bins: usize, df_hz: f64, min_hz: f64 },
@@ -200,6 +200,10 @@ pub struct Peak {
     pub snr_db: f64,
     /// Above the significance level for the bins searched.
     pub significant: bool,
+    /// Set when another fault's harmonic explains this line better (its
+    /// fundamental deviates less from its kinematic value); the line then
+    /// counts for that fault only.
+    pub explained_by: Option<Fault>,
 }
 
 /// Per-fault scores: dB above the significance level, summed over the
@@ -681,7 +685,9 @@ impl Analyzer {
         for fam in &families {
             for (i, l) in fam.harmonics.iter().enumerate() {
                 let h = i as u32 + 1;
-                report.peaks.push(peak(fam.fault.label(), h, 0, l, Some(h as f64 * fam.kinematic_hz)));
+                let mut p = peak(fam.fault.label(), h, 0, l, Some(h as f64 * fam.kinematic_hz));
+                p.explained_by = fam.claimed_by[i];
+                report.peaks.push(p);
             }
             for (h, order, l, expected) in &fam.sidebands {
                 if l.significant() {
@@ -733,6 +739,7 @@ fn peak(label: &str, harmonic: u32, sideband: i32, l: &Line, expected_hz: Option
         amplitude: l.amplitude,
         snr_db: l.snr_db,
         significant: l.significant(),
+        explained_by: None,
     }
 }
 

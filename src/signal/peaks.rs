@@ -164,7 +164,8 @@ pub(crate) struct Family {
     pub fundamental_hz: f64,
     /// Harmonic h at index h − 1.
     pub harmonics: Vec<Line>,
-    pub owned: Vec<bool>,
+    /// `Some(other)`: harmonic h (index h − 1) is better explained by another family.
+    pub claimed_by: Vec<Option<Fault>>,
     /// (harmonic, order ±m, line, expected Hz).
     pub sidebands: Vec<(u32, i32, Line, f64)>,
     pub modulation_label: &'static str,
@@ -173,8 +174,12 @@ pub(crate) struct Family {
 
 impl Family {
     fn fundamental_significant(&self) -> bool {
-        let ok = |h: usize| self.harmonics.get(h).is_some_and(|l| l.significant()) && self.owned.get(h).copied().unwrap_or(false);
+        let ok = |h: usize| self.harmonics.get(h).is_some_and(|l| l.significant()) && self.owns(h);
         ok(0) || (self.fault == Fault::Ball && ok(1))
+    }
+    /// Whether harmonic index `i` (h − 1) belongs to this family.
+    pub fn owns(&self, i: usize) -> bool {
+        self.claimed_by.get(i).is_some_and(|c| c.is_none())
     }
     /// Relative deviation of the located fundamental from the kinematic one.
     pub fn deviation(&self) -> f64 {
@@ -508,7 +513,7 @@ impl<'a> SesView<'a> {
             kinematic_hz,
             fundamental_hz: kinematic_hz,
             harmonics: Vec::new(),
-            owned: Vec::new(),
+            claimed_by: Vec::new(),
             sidebands: Vec::new(),
             modulation_label: modulation.map(|m| m.0).unwrap_or(""),
             score: 0.0,
@@ -580,7 +585,7 @@ impl<'a> SesView<'a> {
             f0 = num / den;
         }
         family.fundamental_hz = f0;
-        family.owned = vec![true; family.harmonics.len()];
+        family.claimed_by = vec![None; family.harmonics.len()];
 
         if let Some((_, f_mod, r)) = modulation {
             for (hi, carrier) in family.harmonics.iter().enumerate().take(3) {
@@ -671,12 +676,12 @@ pub(crate) fn resolve_claims(families: &mut [Family], df: f64) {
             }
             for ha in 0..families[a].harmonics.len() {
                 let la = families[a].harmonics[ha];
-                if !la.significant() || !families[a].owned[ha] {
+                if !la.significant() || !families[a].owns(ha) {
                     continue;
                 }
                 for hb in 0..families[b].harmonics.len() {
                     let lb = families[b].harmonics[hb];
-                    if !lb.significant() || !families[b].owned[hb] {
+                    if !lb.significant() || !families[b].owns(hb) {
                         continue;
                     }
                     let tol = 2.0 * df + 1e-3 * la.freq_hz;
@@ -690,9 +695,9 @@ pub(crate) fn resolve_claims(families: &mut [Family], df: f64) {
                         _ => families[a].deviation().abs() <= families[b].deviation().abs(),
                     };
                     if a_wins {
-                        families[b].owned[hb] = false;
+                        families[b].claimed_by[hb] = Some(families[a].fault);
                     } else {
-                        families[a].owned[ha] = false;
+                        families[a].claimed_by[ha] = Some(families[b].fault);
                     }
                 }
             }
@@ -707,8 +712,8 @@ pub(crate) fn score(families: &mut [Family]) {
             f.score = 0.0;
             continue;
         }
-        let carriers: f64 = f.harmonics.iter().zip(&f.owned).filter(|(_, o)| **o).map(|(l, _)| l.excess_db.max(0.0)).sum();
-        let owned_carrier = |h: u32| f.owned.get(h as usize - 1).copied().unwrap_or(false);
+        let carriers: f64 = (0..f.harmonics.len()).filter(|&i| f.owns(i)).map(|i| f.harmonics[i].excess_db.max(0.0)).sum();
+        let owned_carrier = |h: u32| f.owns(h as usize - 1);
         let sides: f64 = f.sidebands.iter().filter(|(h, _, _, _)| owned_carrier(*h)).map(|(_, _, l, _)| l.excess_db.max(0.0)).sum();
         f.score = carriers + 0.5 * sides;
     }
@@ -722,20 +727,21 @@ pub(crate) fn diagnose(families: &[Family], min_score: f64) -> (Diagnosis, Vec<S
             .harmonics
             .iter()
             .enumerate()
-            .filter(|(i, l)| l.significant() && f.owned[*i])
+            .filter(|(i, l)| l.significant() && f.owns(*i))
             .map(|(i, l)| format!("{}×{:.1} dB", i + 1, l.snr_db))
             .collect();
         let sides = f.sidebands.iter().filter(|(_, _, l, _)| l.significant()).count();
+        let sides = if f.modulation_label.is_empty() { String::new() } else { format!("; {sides} significant ±{} sidebands", f.modulation_label) };
+        let claimed: Vec<String> = f.claimed_by.iter().enumerate().filter_map(|(i, c)| c.map(|c| format!("{}× to {}", i + 1, c.name()))).collect();
+        let claimed = if claimed.is_empty() { String::new() } else { format!("; lines explained by another fault: {}", claimed.join(", ")) };
         evidence.push(format!(
-            "{}: {} at {:.3} Hz (kinematic {:.3} Hz, {:+.2} %); significant harmonics [{}]; {} significant {} sidebands; score {:.1}",
+            "{}: {} at {:.3} Hz (kinematic {:.3} Hz, {:+.2} %); significant harmonics [{}]{sides}{claimed}; score {:.1}",
             f.fault.name(),
             f.fault.label(),
             f.fundamental_hz,
             f.kinematic_hz,
             100.0 * f.deviation(),
             sig.join(", "),
-            sides,
-            if f.modulation_label.is_empty() { "-" } else { f.modulation_label },
             f.score
         ));
     }
