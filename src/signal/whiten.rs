@@ -5,6 +5,11 @@
 //! (gear mesh, shaft harmonics) and the resonances' coloration are flattened
 //! alike, so that impulsive content dominates the envelope without choosing
 //! a band. Done on the one-sided spectrum the analyzer already has.
+//!
+//! It suits real fault signals, whose slip makes them cyclostationary with a
+//! continuous spectrum. A strictly periodic train over a long record is a
+//! comb of discrete lines itself, and whitening flattens those too: leave it
+//! off for such (synthetic, or noise-free simulated) signals.
 
 use rustfft::num_complex::Complex;
 
