@@ -147,6 +147,8 @@ pub(crate) struct Line {
     pub snr_total: f64,
     /// Phase diffusion measured by the tracker, rad²/s (NaN: unknown).
     pub diffusion: f64,
+    /// Half-width (bins) over which the line's energy stood out best.
+    pub width_bins: usize,
 }
 
 impl Line {
@@ -294,10 +296,15 @@ impl<'a> SesView<'a> {
         let excl = Self::exclusion(k);
         let widths: Vec<usize> = ENERGY_WIDTHS.iter().copied().filter(|&n| n <= excl).collect();
         let mut excess_db = f64::NEG_INFINITY;
+        let mut width_bins = 1;
         for &n in &widths {
             let key = (2 * n + 1, searched * widths.len());
             let thr = *scratch.thresholds.entry(key).or_insert_with(|| gamma_threshold(key.0, alpha / key.1 as f64));
-            excess_db = excess_db.max(10.0 * (self.energy(k, n, floor) / thr).max(1e-30).log10());
+            let e = 10.0 * (self.energy(k, n, floor) / thr).max(1e-30).log10();
+            if e > excess_db {
+                excess_db = e;
+                width_bins = n;
+            }
         }
         let d = self.candan(k);
         let x = std::f64::consts::PI * d;
@@ -313,6 +320,7 @@ impl<'a> SesView<'a> {
             tracked: false,
             snr_total: (self.energy(k, 8, floor) - 17.0).max(0.0),
             diffusion: f64::NAN,
+            width_bins,
         }
     }
 
@@ -391,14 +399,15 @@ impl<'a> SesView<'a> {
     /// docs). Returns the line with `freq_hz`, `var_hz2` and `tracked` set;
     /// `tracked` stays false when the line is too weak or too diffuse.
     ///
-    /// `modulation_hz`: a known amplitude modulation of the line (shaft for
-    /// the inner race, FTF for balls). Its sidebands sit ±f from the line, so
-    /// windows shorter than 2/f would let them wobble the phase (and, with
-    /// sidebands stronger than the carrier, slip it): windows stay longer.
+    /// `spacing_hz`: the distance to the nearest line expected beside this
+    /// one (the next harmonic: the fundamental; a modulation's sidebands: the
+    /// shaft or FTF). Windows shorter than 2/spacing would pass that line and
+    /// let it wobble the phase (or slip it, when it is the stronger), so the
+    /// windows stay longer.
     ///
     /// `diffusion`: the phase diffusion if already known (a harmonic's is h²
     /// times the fundamental's); otherwise measured from this line.
-    fn track(&self, line: Line, modulation_hz: Option<f64>, diffusion: Option<f64>, scratch: &mut LocatorScratch) -> Line {
+    fn track(&self, line: Line, spacing_hz: f64, diffusion: Option<f64>, scratch: &mut LocatorScratch) -> Line {
         let m = self.envelope.len();
         let sub_blocks = {
             let mut b = MAX_SUB_BLOCKS;
@@ -420,8 +429,9 @@ impl<'a> SesView<'a> {
         let duration = m as f64 / self.fs_env;
         let start = |b: usize| b * m / sub_blocks;
 
+        let max_windows = (duration * spacing_hz / 2.0).floor().clamp(4.0, (sub_blocks / 4) as f64);
         // Phase diffusion D (rad²/s) from non-overlapping windows, less the noise.
-        let per = (sub_blocks as f64 / (snr_total / MIN_WINDOW_SNR).clamp(8.0, (sub_blocks / 4) as f64)).round().max(1.0) as usize;
+        let per = (sub_blocks as f64 / (snr_total / MIN_WINDOW_SNR).clamp(4.0, max_windows.max(4.0))).round().max(1.0) as usize;
         let je = sub_blocks / per;
         let w = &mut scratch.windows;
         w.clear();
@@ -441,10 +451,6 @@ impl<'a> SesView<'a> {
         let walk = 2.0 * diffusion * duration;
         // (walk/J: the variance a window's phase wanders; J/snr: its noise.)
         let j_need = walk.max((walk * snr_total).sqrt());
-        let max_windows = match modulation_hz {
-            Some(f) if f > 0.0 => (duration * f / 2.0).floor().clamp(4.0, (sub_blocks / 4) as f64),
-            _ => (sub_blocks / 4) as f64,
-        };
         // Never so short that noise could slip the phase by a cycle.
         let j = j_need.clamp(4.0, max_windows.min(snr_total / MIN_WINDOW_SNR).max(4.0));
         let len = ((sub_blocks as f64 / j).round() as usize).clamp(1, sub_blocks);
@@ -470,10 +476,10 @@ impl<'a> SesView<'a> {
         let phase: f64 = w.windows(2).map(|p| (p[1] * p[0].conj()).arg()).sum();
         let f = fc + phase / (std::f64::consts::TAU * span);
         let trackable = j_need <= max_windows && snr_total / j >= MIN_WINDOW_SNR;
-        // A slip or a lock on a neighbour moves the estimate by whole cycles
-        // (1/T); within the line's own width (HWHM = D/2π) a broad line's
-        // Candan estimate is no better, so only jumps beyond both are refused.
-        if (f - fc).abs() > 3.0 * self.df + 2.0 * diffusion / std::f64::consts::TAU {
+        // A lock on a neighbour moves the estimate far; a broad line's Candan
+        // estimate may sit anywhere within the line, so only jumps beyond a
+        // few bins and the line's width are refused.
+        if (f - fc).abs() > ((3 + line.width_bins) as f64 * self.df).min(3.0 * self.df + 0.01 * fc) {
             return line;
         }
         let var = (walk / j + j / snr_total) / (std::f64::consts::TAU * span).powi(2);
@@ -523,6 +529,7 @@ impl<'a> SesView<'a> {
         let max_hz = self.max_bin as f64 * self.df;
         // The harmonics of the winning candidate.
         let f_cand = (k as f64 + self.candan(k)) * self.df / order as f64;
+        let spacing = f_mod.map_or(f_cand, |fm| fm.min(f_cand));
         for h in 1..=s.harmonics {
             if h == order {
                 family.harmonics.push(self.measure(k, bins, s.false_alarm, scratch));
@@ -545,7 +552,7 @@ impl<'a> SesView<'a> {
         let (mut num, mut den) = (0.0, 0.0);
         if let Some(ri) = reference {
             let hr = (ri + 1) as f64;
-            let line = self.track(family.harmonics[ri], f_mod, None, scratch);
+            let line = self.track(family.harmonics[ri], spacing, None, scratch);
             family.harmonics[ri] = line;
             f0 = line.freq_hz / hr;
             let base_var = line.var_hz2 / (hr * hr);
@@ -562,7 +569,7 @@ impl<'a> SesView<'a> {
                         continue;
                     }
                     let hf = (i + 1) as f64;
-                    let l = self.track(family.harmonics[i], f_mod, Some(line.diffusion * (hf / hr).powi(2)), scratch);
+                    let l = self.track(family.harmonics[i], spacing, Some(line.diffusion * (hf / hr).powi(2)), scratch);
                     family.harmonics[i] = l;
                     let estimate = if l.tracked {
                         Some((l.freq_hz / hf, l.var_hz2 / (hf * hf)))
@@ -617,7 +624,7 @@ impl<'a> SesView<'a> {
         let (lo, hi) = ((kinematic_hz * (1.0 - w) / self.df).floor() as usize, (kinematic_hz * (1.0 + w) / self.df).ceil() as usize);
         let k = *self.candidates_in(lo, hi, 1, scratch).first()?;
         let line = self.measure(k, hi - lo + 1, s.false_alarm, scratch);
-        Some(if line.significant() { self.track(line, None, None, scratch) } else { line })
+        Some(if line.significant() { self.track(line, line.freq_hz, None, scratch) } else { line })
     }
 
     /// The strongest lines of the whole SES (no bearing known), best first.
