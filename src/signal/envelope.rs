@@ -544,22 +544,23 @@ impl Analyzer {
         if let Some(f) = faults {
             self.check_faults(f)?;
         }
-        // One pass: finiteness, range, mean.
-        let (mut lo, mut hi, mut sum) = (f64::INFINITY, f64::NEG_INFINITY, 0.0);
-        for (i, &v) in x.iter().enumerate() {
-            if !v.is_finite() {
-                return Err(EnvelopeError::NonFinite { index: i, value: v });
+        // Two vectorisable passes: the sum (a NaN or infinity makes it
+        // non-finite, then the culprit is looked for), then the copy less
+        // the mean with the largest deviation (zero: a constant signal).
+        let sum = lanes_sum(x, |v| v);
+        if !sum.is_finite() {
+            if let Some((index, &value)) = x.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+                return Err(EnvelopeError::NonFinite { index, value });
             }
-            lo = lo.min(v);
-            hi = hi.max(v);
-            sum += v;
         }
-        if hi - lo <= 1e-12 * hi.abs().max(lo.abs()) {
-            return Err(EnvelopeError::Constant { value: x[0] });
-        }
-        let mean = sum / x.len() as f64;
+        let n = x.len() as f64;
+        let mean = if sum.is_finite() { sum / n } else { lanes_sum(x, |v| v / n) };
         for (d, &v) in ws.input.iter_mut().zip(x) {
             *d = v - mean;
+        }
+        let variance = lanes_sum(&ws.input, |d| d * d) / n;
+        if variance.sqrt() <= 1e-12 * mean.abs() || variance == 0.0 {
+            return Err(EnvelopeError::Constant { value: x[0] });
         }
         self.forward
             .process_with_scratch(&mut ws.input, &mut ws.spectrum, &mut ws.forward_scratch)
@@ -634,6 +635,7 @@ impl Analyzer {
         };
 
         let settings = self.locator_settings();
+        ws.locator.reset();
         let mut report = Report {
             band_hz,
             band_source: if level.is_some() { "kurtogram" } else { "fixed" },
@@ -727,6 +729,20 @@ impl Analyzer {
         report.diagnosis = diagnosis;
         report.evidence = evidence;
     }
+}
+
+/// Σ f(x) with four independent accumulators, so that it vectorises
+/// (a single running sum is a serial dependency chain).
+fn lanes_sum(x: &[f64], f: impl Fn(f64) -> f64) -> f64 {
+    let mut acc = [0.0f64; 4];
+    let mut quads = x.chunks_exact(4);
+    for q in &mut quads {
+        for j in 0..4 {
+            acc[j] += f(q[j]);
+        }
+    }
+    let tail: f64 = quads.remainder().iter().map(|&v| f(v)).sum();
+    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
 }
 
 fn peak(label: &str, harmonic: u32, sideband: i32, l: &Line, expected_hz: Option<f64>) -> Peak {

@@ -193,10 +193,19 @@ impl Family {
 #[derive(Default)]
 pub(crate) struct LocatorScratch {
     median: Vec<f64>,
+    /// Noise floors of the current signal, by grid bin.
+    floors: std::collections::HashMap<usize, f64>,
     /// (bins summed, positions searched) → threshold, linear.
     thresholds: std::collections::HashMap<(usize, usize), f64>,
     sums: Vec<Complex<f64>>,
     windows: Vec<Complex<f64>>,
+}
+
+impl LocatorScratch {
+    /// Forgets the previous signal's floors.
+    pub fn reset(&mut self) {
+        self.floors.clear();
+    }
 }
 
 /// Phase-tracker sub-blocks: window sums are built from these.
@@ -244,17 +253,25 @@ impl<'a> SesView<'a> {
     }
 
     fn floor(&self, k: usize, scratch: &mut LocatorScratch) -> f64 {
-        let half = (k / 8).max(24);
-        let excl = Self::exclusion(k);
+        // The floor varies slowly: medians are taken on a grid a 64th of
+        // the neighbourhood wide and cached for the signal, since the search
+        // asks for the floor near the same bins many times.
+        let step = ((k / 8).max(24) / 32).max(1);
+        let centre = (k / step) * step + step / 2;
+        if let Some(&f) = scratch.floors.get(&centre) {
+            return f;
+        }
+        let half = (centre / 8).max(24);
+        let excl = Self::exclusion(centre);
         let hi_lim = self.max_bin.min(self.power.len() - 1);
         let v = &mut scratch.median;
         v.clear();
-        let lo = k.saturating_sub(half).max(1);
-        if k > excl {
-            v.extend_from_slice(&self.power[lo..(k - excl).max(lo)]);
+        let lo = centre.saturating_sub(half).max(1);
+        if centre > excl {
+            v.extend_from_slice(&self.power[lo..(centre - excl).max(lo)]);
         }
-        if k + excl < hi_lim {
-            v.extend_from_slice(&self.power[k + excl + 1..=(k + half).min(hi_lim)]);
+        if centre + excl < hi_lim {
+            v.extend_from_slice(&self.power[centre + excl + 1..=(centre + half).min(hi_lim)]);
         }
         if v.len() < 8 {
             // Too close to the edges for a neighbourhood: use the whole usable spectrum.
@@ -263,7 +280,9 @@ impl<'a> SesView<'a> {
         }
         let mid = v.len() / 2;
         let (_, m, _) = v.select_nth_unstable_by(mid, |a, b| a.total_cmp(b));
-        (*m / std::f64::consts::LN_2).max(f64::MIN_POSITIVE)
+        let f = (*m / std::f64::consts::LN_2).max(f64::MIN_POSITIVE);
+        scratch.floors.insert(centre, f);
+        f
     }
 
     /// Sub-bin offset of a peak at bin k (Candan 2011, bias-corrected).
@@ -649,13 +668,12 @@ fn sub_block_sums(e: &[f64], fs: f64, f: f64, blocks: usize, out: &mut Vec<Compl
     let m = e.len();
     let theta = -std::f64::consts::TAU * f / fs;
     let rot4 = Complex::from_polar(1.0, 4.0 * theta);
+    let offsets = [Complex::new(1.0, 0.0), Complex::from_polar(1.0, theta), Complex::from_polar(1.0, 2.0 * theta), Complex::from_polar(1.0, 3.0 * theta)];
     out.clear();
     for b in 0..blocks {
         let (a, z) = (b * m / blocks, (b + 1) * m / blocks);
-        let mut p = [Complex::from_polar(1.0, theta * a as f64); 4];
-        for (j, pj) in p.iter_mut().enumerate().skip(1) {
-            *pj = Complex::from_polar(1.0, theta * (a + j) as f64);
-        }
+        let start = Complex::from_polar(1.0, theta * a as f64);
+        let mut p = offsets.map(|o| start * o);
         let mut acc = [Complex::new(0.0, 0.0); 4];
         let chunk = &e[a..z];
         let mut quads = chunk.chunks_exact(4);
