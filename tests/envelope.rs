@@ -385,3 +385,37 @@ fn cli_errors_name_the_problem() {
     check(&[ok.to_str().unwrap(), "--fs", "25600", "--bearing", "skf6205"], "--shaft-hz");
     check(&[ok.to_str().unwrap(), "--fs", "300", "--bearing", "skf6205", "--shaft-hz", "29.95"], "Nyquist");
 }
+
+/// The accuracy figures over many seeds (not run by default):
+/// `cargo test --release --test envelope -- --ignored --nocapture`.
+#[test]
+#[ignore]
+fn accuracy_over_many_seeds() {
+    let seeds = 40;
+    let cases: [(&str, FaultFrequencies, f64, Band, f64, f64); 6] = [
+        ("skf6205 periodic -10 dB, kurtogram", skf(), SKF_FS, Band::Auto, 0.0, -10.0),
+        ("skf6205 1% jitter -10 dB, kurtogram", skf(), SKF_FS, Band::Auto, 0.01, -10.0),
+        ("niu2015 periodic -10 dB, 2.5-7 kHz", niu(), NIU_FS, NIU_BAND, 0.0, -10.0),
+        ("niu2015 periodic -5 dB, kurtogram", niu(), NIU_FS, Band::Auto, 0.0, -5.0),
+        ("niu2015 2% jitter -5 dB, 2.5-7 kHz", niu(), NIU_FS, NIU_BAND, 0.02, -5.0),
+        ("niu2015 2% jitter -10 dB, 2.5-7 kHz", niu(), NIU_FS, NIU_BAND, 0.02, -10.0),
+    ];
+    for (name, f, fs, band, jitter, snr) in cases {
+        let an = analyzer((fs * SECONDS) as usize, fs, band);
+        for class in [Class::Outer, Class::Inner, Class::Ball, Class::Noise] {
+            let (mut right, mut worst_hz, mut worst_rel) = (0, 0.0f64, 0.0f64);
+            for seed in 0..seeds {
+                let s = signal(class, &f, fs, jitter, snr, false, 1000 + seed);
+                let r = an.analyze(&s.signal, &f).unwrap();
+                right += (r.diagnosis == expected(class)) as usize;
+                if class != Class::Noise {
+                    let truth = if jitter > 0.0 { s.realised_rate_hz } else { s.rate_hz };
+                    let div = if class == Class::Ball { 2.0 } else { 1.0 };
+                    worst_hz = worst_hz.max((located_rate(class, &r) - truth).abs() / div);
+                    worst_rel = worst_rel.max((located_rate(class, &r) / truth - 1.0).abs());
+                }
+            }
+            eprintln!("{name:38} {class:6?}: diagnosis {right}/{seeds}, worst {worst_hz:.4} Hz = {:.4} %", 100.0 * worst_rel);
+        }
+    }
+}

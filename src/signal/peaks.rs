@@ -449,20 +449,41 @@ impl<'a> SesView<'a> {
         let start = |b: usize| b * m / sub_blocks;
 
         let max_windows = (duration * spacing_hz / 2.0).floor().clamp(4.0, (sub_blocks / 4) as f64);
-        // Phase diffusion D (rad²/s) from non-overlapping windows, less the noise.
-        let per = (sub_blocks as f64 / (snr_total / MIN_WINDOW_SNR).clamp(4.0, max_windows.max(4.0))).round().max(1.0) as usize;
-        let je = sub_blocks / per;
+        // Windows span whole periods of the neighbour's offset (at least
+        // two), where a boxcar nulls it and its multiples exactly.
+        let period = sub_blocks as f64 / (duration * spacing_hz);
+        let snap = |len: f64| -> usize {
+            let len = if period >= 2.0 { (len / period).round().max(2.0) * period } else { len };
+            (len.round() as usize).clamp(1, sub_blocks)
+        };
+        // Phase diffusion D (rad²/s) from the increments between
+        // non-overlapping windows, less the noise. Few long windows see the
+        // walk best against the noise (walk ∝ 1/J, noise ∝ J) but wrap a
+        // fast walk, so several counts are tried and the largest estimate
+        // kept. Only what exceeds the noise by three standard errors of a
+        // variance estimate counts, so that a coherent line is not mistaken
+        // for a wandering one.
         let w = &mut scratch.windows;
-        w.clear();
-        w.extend((0..je).map(|j| sums[j * per..(j + 1) * per].iter().sum::<Complex<f64>>()));
-        let incs: Vec<f64> = w.windows(2).map(|p| (p[1] * p[0].conj()).arg()).collect();
-        let mean = incs.iter().sum::<f64>() / incs.len() as f64;
-        let var_inc = incs.iter().map(|d| (d - mean).powi(2)).sum::<f64>() / incs.len() as f64;
-        // Noise alone gives je/snr; only what exceeds it by two standard
-        // errors of a variance estimate counts as diffusion, so that a
-        // coherent line is not mistaken for a wandering one.
-        let noise = je as f64 / snr_total * (1.0 + 2.0 * (2.0 / (incs.len().max(2) - 1) as f64).sqrt());
-        let measured = ((var_inc - noise).max(0.0)) / (2.0 * duration * per as f64 / sub_blocks as f64);
+        let mut measured = 0.0f64;
+        for je in [8usize, 16, 32, 64] {
+            if je as f64 > max_windows || je as f64 > snr_total / 2.0 {
+                break;
+            }
+            let per = snap(sub_blocks as f64 / je as f64);
+            let je = sub_blocks / per;
+            if je < 4 {
+                continue;
+            }
+            w.clear();
+            w.extend((0..je).map(|j| sums[j * per..(j + 1) * per].iter().sum::<Complex<f64>>()));
+            let incs: Vec<f64> = w.windows(2).map(|p| (p[1] * p[0].conj()).arg()).collect();
+            let mean = incs.iter().sum::<f64>() / incs.len() as f64;
+            let var_inc = incs.iter().map(|d| (d - mean).powi(2)).sum::<f64>() / incs.len() as f64;
+            let noise = je as f64 / snr_total * (1.0 + 3.0 * (2.0 / (incs.len() - 1) as f64).sqrt());
+            // Adjacent window means of a Wiener phase differ by 2D·(2L/3).
+            let window_s = duration * per as f64 / sub_blocks as f64;
+            measured = measured.max((var_inc - noise).max(0.0) / (2.0 * 2.0 / 3.0 * window_s));
+        }
         let diffusion = diffusion.unwrap_or(measured);
 
         // Short enough windows to follow the walk, long enough against noise;
@@ -472,7 +493,7 @@ impl<'a> SesView<'a> {
         let j_need = walk.max((walk * snr_total).sqrt());
         // Never so short that noise could slip the phase by a cycle.
         let j = j_need.clamp(4.0, max_windows.min(snr_total / MIN_WINDOW_SNR).max(4.0));
-        let len = ((sub_blocks as f64 / j).round() as usize).clamp(1, sub_blocks);
+        let len = snap(sub_blocks as f64 / j).min(sub_blocks / 4);
         let j = sub_blocks as f64 / len as f64;
         let step = (len / 4).max(1);
         w.clear();
@@ -494,6 +515,7 @@ impl<'a> SesView<'a> {
         }
         let phase: f64 = w.windows(2).map(|p| (p[1] * p[0].conj()).arg()).sum();
         let f = fc + phase / (std::f64::consts::TAU * span);
+        if std::env::var("BP_DEBUG").is_ok() { eprintln!("  track fc {fc:.4} -> {f:.4} D {diffusion:.2} meas {measured:.2} j {j:.1} need {j_need:.1} maxw {max_windows} snr {snr_total:.0} len {len} step {step} nwin {}", w.len()); }
         let trackable = j_need <= max_windows && snr_total / j >= MIN_WINDOW_SNR;
         // A lock on a neighbour moves the estimate far; a broad line's Candan
         // estimate may sit anywhere within the line, so only jumps beyond a
@@ -690,8 +712,9 @@ fn sub_block_sums(e: &[f64], fs: f64, f: f64, blocks: usize, out: &mut Vec<Compl
     }
 }
 
-/// Gives each line that two families both explain to the family whose
-/// fundamental is significant and deviates least from its kinematic value.
+/// Gives each line that two families both explain (as a harmonic, or as a
+/// sideband of the other) to the family whose fundamental is significant and
+/// deviates least from its kinematic value.
 pub(crate) fn resolve_claims(families: &mut [Family], df: f64) {
     let n = families.len();
     for a in 0..n {
@@ -724,6 +747,18 @@ pub(crate) fn resolve_claims(families: &mut [Family], df: f64) {
                     } else {
                         families[a].claimed_by[ha] = Some(families[b].fault);
                     }
+                }
+                // A modulated fault's sidebands explain a line of another
+                // family too (an inner race's BPFI − shaft inside the 2×BSF
+                // window), by the same rule.
+                if !families[a].owns(ha) || !families[b].fundamental_significant() {
+                    continue;
+                }
+                let explained = families[b].sidebands.iter().any(|(h, _, lb, _)| {
+                    lb.significant() && families[b].owns(*h as usize - 1) && (la.freq_hz - lb.freq_hz).abs() <= 2.0 * df + 1e-3 * la.freq_hz
+                });
+                if explained && (!families[a].fundamental_significant() || families[b].deviation().abs() < families[a].deviation().abs()) {
+                    families[a].claimed_by[ha] = Some(families[b].fault);
                 }
             }
         }
