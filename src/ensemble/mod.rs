@@ -93,45 +93,68 @@ pub fn run_ensemble(
         }
     };
     let size = chunk.unwrap_or(4096).min(engine.max_variants()).max(1);
-    for (k, part) in cases.chunks(size).enumerate() {
-        let first = k * size;
-        let mut variants = Vec::with_capacity(part.len());
-        let mut failed = Vec::new();
-        for (i, c) in part.iter().enumerate() {
-            match Variant::prepare(c, &plan) {
-                Ok(v) => variants.push((first + i, v)),
-                Err(e) => failed.push(VariantResult::failed(first + i, format!("variant {}: {e}", first + i))),
+    // Each chunk's signals go through the envelope analysis on the CPU while
+    // the device runs the next chunk.
+    std::thread::scope(|scope| -> Result<(), String> {
+        let mut analysing: Option<std::thread::ScopedJoinHandle<Vec<VariantResult>>> = None;
+        for (k, part) in cases.chunks(size).enumerate() {
+            let first = k * size;
+            let mut variants = Vec::with_capacity(part.len());
+            let mut failed = Vec::new();
+            for (i, c) in part.iter().enumerate() {
+                match Variant::prepare(c, &plan) {
+                    Ok(v) => variants.push((first + i, v)),
+                    Err(e) => failed.push(VariantResult::failed(first + i, format!("variant {}: {e}", first + i))),
+                }
             }
-        }
-        let (idx, mut vs): (Vec<usize>, Vec<Variant>) = variants.into_iter().unzip();
-        let done_before = results.len();
-        let mut rs = if vs.is_empty() {
-            Vec::new()
-        } else {
-            let mut on_step = |s: u32, total: u32| {
-                let el = start.elapsed().as_secs_f64().max(1e-9);
-                let frac = s as f64 / total as f64;
-                progress(&Progress {
-                    variants_done: done_before,
-                    variants: cases.len(),
-                    steps_done: s as u64,
-                    steps: total as u64,
-                    simulated_per_wall: (done_before as f64 + frac * part.len() as f64) * sim_t / el,
-                });
+            let (idx, mut vs): (Vec<usize>, Vec<Variant>) = variants.into_iter().unzip();
+            let done_before = results.len();
+            let mut rs = if vs.is_empty() {
+                Vec::new()
+            } else {
+                let mut on_step = |s: u32, total: u32| {
+                    let el = start.elapsed().as_secs_f64().max(1e-9);
+                    let frac = s as f64 / total as f64;
+                    progress(&Progress {
+                        variants_done: done_before,
+                        variants: cases.len(),
+                        steps_done: s as u64,
+                        steps: total as u64,
+                        simulated_per_wall: (done_before as f64 + frac * part.len() as f64) * sim_t / el,
+                    });
+                };
+                match run_chunk(engine, &mut vs, first, &plan, &mut on_step) {
+                    Ok(r) => r,
+                    Err(e) => {
+                        if let Some(h) = analysing.take() {
+                            let rs = h.join().expect("analysis thread");
+                            done(&rs);
+                            results.extend(rs);
+                        }
+                        return Err(format!("{e}; the {} variants read back before it are kept", results.len()));
+                    }
+                }
             };
-            run_chunk(engine, &mut vs, first, &plan, &mut on_step).map_err(|e| {
-                format!("{e}; {} variants finished before this chunk are kept", results.len())
-            })?
-        };
-        for (r, i) in rs.iter_mut().zip(&idx) {
-            r.index = *i;
-            r.adapter = adapter.clone();
+            for (r, i) in rs.iter_mut().zip(&idx) {
+                r.index = *i;
+                r.adapter = adapter.clone();
+            }
+            rs.extend(failed);
+            rs.sort_by_key(|r| r.index);
+            if let Some(h) = analysing.take() {
+                let prev = h.join().expect("analysis thread");
+                done(&prev);
+                results.extend(prev);
+            }
+            analysing = Some(scope.spawn(move || analyse(rs, part, first)));
         }
-        rs.extend(failed);
-        rs.sort_by_key(|r| r.index);
-        done(&rs);
-        results.extend(rs);
-    }
+        if let Some(h) = analysing.take() {
+            let prev = h.join().expect("analysis thread");
+            done(&prev);
+            results.extend(prev);
+        }
+        Ok(())
+    })?;
     let el = start.elapsed().as_secs_f64().max(1e-9);
     progress(&Progress {
         variants_done: results.len(),
@@ -141,6 +164,21 @@ pub fn run_ensemble(
         simulated_per_wall: results.len() as f64 * sim_t / el,
     });
     Ok(results)
+}
+
+/// Envelope BPFs of a chunk's read-back signals (defective variants), in parallel.
+fn analyse(mut rs: Vec<VariantResult>, cases: &[Case], first: usize) -> Vec<VariantResult> {
+    rs.par_iter_mut().for_each(|r| {
+        let case = &cases[r.index - first];
+        if let Some(s) = r.summary.as_mut() {
+            if case.active_defects().next().is_some() {
+                let y: Vec<f64> = r.signal_y.iter().map(|&v| v as f64).collect();
+                let z: Vec<f64> = r.signal_z.iter().map(|&v| v as f64).collect();
+                s.envelope = crate::sim::analysis::envelope(case, &y, &z);
+            }
+        }
+    });
+    rs
 }
 
 /// One case on the f64 reference, as an ensemble result.

@@ -1,6 +1,7 @@
 //! Running one case on the CPU reference: quasi-static start, settling,
 //! recording, and the derived quantities of MODEL.md §7.
 
+pub mod analysis;
 mod check;
 pub mod crossing;
 pub mod files;
@@ -245,6 +246,9 @@ pub fn run(case: &Case, mut progress: Option<Progress>) -> Result<Output, SimErr
     let mut summary = Summary::new(case, &qs, &stats);
     summary.impacts = impact_stats;
     summary.crossing = crossing.as_ref().map(summary::CrossingSummary::new);
+    if !params.defects.is_empty() {
+        summary.envelope = analysis::envelope(case, &series.housing_acceleration_y, &series.housing_acceleration_z);
+    }
     Ok(Output { summary, series, quasi_static: qs, impacts: tracker.impacts, crossing })
 }
 

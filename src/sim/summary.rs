@@ -78,6 +78,9 @@ pub struct Summary {
     /// The first crossing of a defect in the recorded window (Figs. 9–10).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub crossing: Option<CrossingSummary>,
+    /// BPFs from the housing signal's envelope spectrum (defective bearings).
+    #[serde(flatten)]
+    pub envelope: super::analysis::EnvelopeSummary,
 }
 
 /// The landmarks of one crossing.
@@ -191,6 +194,7 @@ impl Summary {
             rkf45_rejected_steps: rkf.then_some(w.rejected),
             impacts: Vec::new(),
             crossing: None,
+            envelope: Default::default(),
         }
     }
 }

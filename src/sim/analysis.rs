@@ -1,0 +1,55 @@
+//! BPFs from the simulated housing acceleration, as an accelerometer would
+//! give them: the envelope analysis of `signal::envelope` on the housing
+//! signal, searched near the kinematic frequencies (MODEL.md §7).
+
+use serde::Serialize;
+
+use crate::bearing::Geometry;
+use crate::config::Case;
+use crate::signal::envelope::{analyze_signal, EnvelopeConfig, FaultFrequencies};
+
+/// Envelope-spectrum results of a run (null where a line was not found).
+#[derive(Clone, Debug, Default, Serialize, PartialEq)]
+pub struct EnvelopeSummary {
+    pub bpfo_hz_envelope: Option<f64>,
+    pub bpfi_hz_envelope: Option<f64>,
+    pub bsf_hz_envelope: Option<f64>,
+    /// Eq. 23 with the envelope peak as f_d.
+    pub bpfo_envelope_relative_error_percent: Option<f64>,
+    pub bpfi_envelope_relative_error_percent: Option<f64>,
+    pub envelope_diagnosis: Option<String>,
+    pub envelope_band_hz: Option<[f64; 2]>,
+    /// Which housing axis was analysed (the one with more RMS).
+    pub envelope_channel: Option<String>,
+    /// Why there is no envelope result, when there is none.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub envelope_error: Option<String>,
+}
+
+/// Analyses the stronger housing axis of a run of `case`.
+pub fn envelope(case: &Case, y: &[f64], z: &[f64]) -> EnvelopeSummary {
+    let rms = |s: &[f64]| s.iter().map(|v| v * v).sum::<f64>();
+    let (x, channel) = if rms(z) > rms(y) { (z, "z") } else { (y, "y") };
+    let g = match Geometry::from_config(&case.bearing) {
+        Ok(g) => g,
+        Err(e) => return EnvelopeSummary { envelope_error: Some(e.to_string()), ..Default::default() },
+    };
+    let faults = FaultFrequencies::from_geometry(&g, case.shaft_hz());
+    match analyze_signal(x, case.simulation.output_rate_hz, &faults, EnvelopeConfig::default()) {
+        Ok(r) => {
+            let rel = |f: Option<f64>, k: f64| f.map(|f| (f - k) / k * 100.0);
+            EnvelopeSummary {
+                bpfo_hz_envelope: r.bpfo_hz(),
+                bpfi_hz_envelope: r.bpfi_hz(),
+                bsf_hz_envelope: r.bsf_hz(),
+                bpfo_envelope_relative_error_percent: rel(r.bpfo_hz(), faults.bpfo_hz),
+                bpfi_envelope_relative_error_percent: rel(r.bpfi_hz(), faults.bpfi_hz),
+                envelope_diagnosis: Some(r.diagnosis.to_string()),
+                envelope_band_hz: Some(r.band_hz),
+                envelope_channel: Some(channel.into()),
+                envelope_error: None,
+            }
+        }
+        Err(e) => EnvelopeSummary { envelope_error: Some(e.to_string()), ..Default::default() },
+    }
+}
