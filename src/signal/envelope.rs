@@ -21,6 +21,14 @@
 //! batch ([`Analyzer::analyze_batch`]) or a single signal
 //! ([`Analyzer::analyze`], [`analyze_signal`]).
 //!
+//! **Cost.** Per signal of N samples: one real FFT of N, one complex inverse
+//! FFT and one real FFT of M ≈ 2 × the band's bins (M ≈ 0.42 N for a 10 kHz
+//! band at 50 kHz), a few passes over the data, and one pass over the
+//! M-sample envelope per significant line the phase tracker refines. The
+//! FFT of the signal is about half the time; the kurtogram (`Band::Auto`)
+//! adds one inverse FFT of N/2 points per tree level searched.
+//! `scripts/bench-envelope` compares the whole chain with scipy.
+//!
 //! ```
 //! use ballpass::signal::envelope::{Analyzer, Band, EnvelopeConfig, FaultFrequencies};
 //! use ballpass::signal::synth::SynthConfig;

@@ -36,6 +36,14 @@
 //! scores only if its fundamental (or, for balls, BSF or 2×BSF) is
 //! significant and its own. The diagnosis is the family with the highest
 //! score above `min_score`, else `none`.
+//!
+//! **Limits.** A slipping train's phase random-walks: over n impulses with
+//! spacing jitter σ, no estimator recovers the realised mean rate better
+//! than about σ·√(0.2/n) (the tracker's end windows, not the record's ends,
+//! bound it): 1 % jitter on ~200 impulses (BPFO 107 Hz over 2 s) leaves up
+//! to ~0.08 %. A strong interfering line a few bins from a fault line (a
+//! gear harmonic inside the demodulation band makes such cross-terms) pulls
+//! the located frequency: pre-whiten, or choose a band without the gear.
 
 use rustfft::num_complex::Complex;
 use serde::Serialize;
