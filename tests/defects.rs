@@ -5,7 +5,7 @@ use ballpass::config::load_case;
 use ballpass::sim::{self, Output};
 
 fn run(sets: &[&str]) -> Output {
-    let mut all = vec!["simulation.settle_s=0.04", "simulation.duration_s=0.02", "defect.width_m=1e-3", "defect.depth_m=1e-4", "defect.angle_deg=100"];
+    let mut all = vec!["simulation.settle_s=0.04", "simulation.duration_s=0.05", "defect.width_m=1e-3", "defect.depth_m=1e-4", "defect.angle_deg=100"];
     all.extend_from_slice(sets);
     let sets: Vec<String> = all.iter().map(|s| s.to_string()).collect();
     sim::run(&load_case(Some("niu2015"), None, &sets).unwrap(), None).unwrap()
@@ -54,8 +54,14 @@ fn outer_race_crossing_follows_figure_9() {
     // The impact train runs at the dynamic BPFO, near the paper's 1531–1534 Hz, not Eq. 1's 1475 Hz.
     let st = &out.summary.impacts[0];
     let bpfo = out.summary.bpfo_hz_dynamic;
-    println!("impact rate {:.2} Hz (spacing std {:.3} %), BPFO from orbit speeds {:.2} Hz", st.impact_rate_hz, st.spacing_std_percent, bpfo);
+    let env = out.summary.envelope.bpfo_hz_envelope.expect("a BPFO line in the envelope spectrum");
+    println!(
+        "impact rate {:.2} Hz (spacing std {:.3} %), BPFO from orbit speeds {:.2} Hz, envelope peak {:.2} Hz (Eq. 1: {:.2} Hz)",
+        st.impact_rate_hz, st.spacing_std_percent, bpfo, env, out.summary.bpfo_hz_kinematic
+    );
     assert!((st.impact_rate_hz - bpfo).abs() / bpfo < 1e-3);
+    assert!((env - bpfo).abs() / bpfo < 1e-3, "envelope {env} vs dynamic {bpfo}");
+    assert_eq!(out.summary.envelope.envelope_diagnosis.as_deref(), Some("outer"));
     assert!(bpfo > 1520.0 && bpfo < 1545.0, "BPFO {bpfo}");
 }
 
@@ -67,14 +73,17 @@ fn inner_race_crossing_keeps_the_outer_contact_loaded() {
     assert!(s.min_outer_load_n > 0.0, "outer contact unloaded: {}", s.min_outer_load_n);
     let st = &out.summary.impacts[0];
     let bpfi = out.summary.bpfi_hz_dynamic;
-    println!("inner: outer load ≥ {:.1} N; impact rate {:.2} Hz, BPFI from orbit speeds {:.2} Hz", s.min_outer_load_n, st.impact_rate_hz, bpfi);
+    let env = out.summary.envelope.bpfi_hz_envelope.expect("a BPFI line");
+    println!("inner: outer load ≥ {:.1} N; impact rate {:.2} Hz, BPFI from orbit speeds {:.2} Hz, envelope {:.2} Hz", s.min_outer_load_n, st.impact_rate_hz, bpfi, env);
     assert!((st.impact_rate_hz - bpfi).abs() / bpfi < 1e-3);
+    assert!((env - bpfi).abs() / bpfi < 1e-3);
+    assert_eq!(out.summary.envelope.envelope_diagnosis.as_deref(), Some("inner"));
 }
 
 #[test]
 fn finite_size_ball_strikes_softer_than_a_point_mass() {
-    let finite = run(&["defect.race=outer", "simulation.duration_s=0.01"]);
-    let point = run(&["defect.race=outer", "simulation.duration_s=0.01", "defect.ball_model=point"]);
+    let finite = run(&["defect.race=outer", "simulation.duration_s=0.005"]);
+    let point = run(&["defect.race=outer", "simulation.duration_s=0.005", "defect.ball_model=point"]);
     let (f, p) = (&finite.summary.impacts, &point.summary.crossing.as_ref().unwrap());
     let finite_peak = f[0].mean_peak_force_n;
     // The point mass has no edge contact: its impact is the load when the centre leaves the pit.

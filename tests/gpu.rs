@@ -31,7 +31,7 @@ fn run_gpu(cases: &[Case], dispatch: Option<u32>, chunk: Option<usize>) -> Vec<V
     ensemble::run_ensemble(cases, &mut sel, chunk, &mut |_| {}, &mut |_| {}).unwrap()
 }
 
-const SHORT: [&str; 2] = ["simulation.settle_s=0.01", "simulation.duration_s=0.01"];
+const SHORT: [&str; 2] = ["simulation.settle_s=0.01", "simulation.duration_s=0.04"];
 
 fn with(extra: &[&'static str]) -> Vec<&'static str> {
     let mut v = SHORT.to_vec();
@@ -73,6 +73,21 @@ fn wgsl_f32_agrees_with_cpu_f64() {
         for (k, v) in d {
             assert!(v < 2e-4, "{k}: relative difference {v:e}");
         }
+        // Envelope BPFs within a tenth of a bin (fs/N = 25 Hz here).
+        let bin = c.simulation.output_rate_hz / (c.simulation.duration_s * c.simulation.output_rate_hz).floor();
+        // The defect's own line: BPFO for the outer race, BPFI for the inner.
+        let race = c.defect.first().map(|d| d.race);
+        for (name, a, b, own) in [
+            ("BPFO", g.envelope.bpfo_hz_envelope, f.envelope.bpfo_hz_envelope, race == Some(ballpass::config::DefectRace::Outer)),
+            ("BPFI", g.envelope.bpfi_hz_envelope, f.envelope.bpfi_hz_envelope, race == Some(ballpass::config::DefectRace::Inner)),
+        ] {
+            if own {
+                let (a, b) = (a.expect("line found on the GPU"), b.expect("line found on the CPU"));
+                println!("   envelope {name} {a:.3} Hz vs {b:.3} Hz ({:.3} bin)", (a - b).abs() / bin);
+                assert!((a - b).abs() < 0.1 * bin, "{name}: {a} vs {b}");
+            }
+        }
+        assert_eq!(g.envelope.envelope_diagnosis, f.envelope.envelope_diagnosis);
         for (a, b) in g.impacts.iter().zip(&f.impacts) {
             println!("   impact rate {:.3} Hz vs {:.3} Hz", a.impact_rate_hz, b.impact_rate_hz);
             assert!(rel(a.impact_rate_hz, b.impact_rate_hz) < 2e-3);
