@@ -27,3 +27,4 @@ pub mod model;
 pub mod quasistatic;
 pub mod signal;
 pub mod sim;
+pub mod study;

@@ -7,6 +7,7 @@ mod envelope;
 mod kinematics;
 mod quasistatic;
 mod simulate;
+mod study;
 
 use std::process::ExitCode;
 
@@ -49,6 +50,10 @@ pub enum Command {
     Ensemble(ensemble::Args),
     /// Throughput against ensemble size: GPU kernels vs CPU f64 and f32 on the same machine.
     Bench(bench::Args),
+    /// Parametric sweeps and Monte Carlo studies of BPF errors and scatter.
+    Study(study::Args),
+    /// Join the outputs of study shards.
+    Merge(study::MergeArgs),
 }
 
 /// Entry point of the binary.
@@ -72,12 +77,15 @@ pub fn main() -> ExitCode {
         Command::Envelope(a) => envelope::run(a),
         Command::Ensemble(a) => ensemble::run(a),
         Command::Bench(a) => bench::run(a),
+        Command::Study(a) => study::run(a),
+        Command::Merge(a) => study::merge(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {e:#}");
-            ExitCode::from(if e.is::<crate::config::CaseError>() { 2 } else { 1 })
+            let input = e.is::<crate::config::CaseError>() || e.is::<crate::study::StudyError>();
+            ExitCode::from(if input { 2 } else { 1 })
         }
     }
 }

@@ -222,16 +222,18 @@ impl Design {
             values.push((k.clone(), v.clone()));
             o.push((k.split('.').map(str::to_string).collect(), v));
         }
-        let named = |e: config::CaseError| StudyError::Invalid(format!("variant {i} ({}): {e}", describe(&values)));
-        let mut case = config::resolve(self.user.clone(), self.preset.as_deref(), &round_integers(&o, &self.user, self.preset.as_deref())).map_err(named)?;
+        let named = |values: &[(String, toml::Value)], e: config::CaseError| StudyError::Invalid(format!("variant {i} ({}): {e}", describe(values)));
+        let o = round_integers(&o, &self.user, self.preset.as_deref());
+        let mut case = config::resolve(self.user.clone(), self.preset.as_deref(), &o).map_err(|e| named(&values, e))?;
         if let Some(d) = per_ball {
             // Each ball's diameter drawn; stored as deviations from the nominal.
             let nominal = case.bearing.ball_diameter_m;
             let dev: Vec<f64> = (0..case.bearing.balls).map(|_| d.sample(&mut rng).as_float().unwrap_or(nominal) - nominal).collect();
             let spread = dev.iter().map(|x| x * x).sum::<f64>().sqrt() / (dev.len() as f64).sqrt();
             values.push(("bearing.ball_diameter_rms_deviation_m".into(), toml::Value::Float(spread)));
+            let mut o = o;
             o.push((vec!["bearing".into(), "ball_diameter_deviations_m".into()], toml::Value::Array(dev.into_iter().map(toml::Value::Float).collect())));
-            case = config::resolve(self.user.clone(), self.preset.as_deref(), &o).map_err(named)?;
+            case = config::resolve(self.user.clone(), self.preset.as_deref(), &o).map_err(|e| named(&values, e))?;
         }
         Ok((case, values))
     }

@@ -1,0 +1,99 @@
+use std::path::PathBuf;
+
+use anyhow::Result;
+use indicatif::{ProgressBar, ProgressStyle};
+
+use crate::config::Backend;
+use crate::study;
+
+/// Sweeps and Monte Carlo studies of BPF errors and scatter.
+#[derive(clap::Args, Debug)]
+#[command(after_help = "\
+A study file names a base case and what varies:
+  [study]        base = \"case.toml\" (or preset = \"niu2015\"), samples = 1024, seed = 7, chunk = 64
+  [overrides]    \"defect.race\" = \"outer\"
+  [[sweep]]      key = \"operating.shaft_rpm\", values = [3000, 6000] (or from/to/steps, scale = \"log\")
+  [[random]]     key = \"traction.mu_inf\", distribution = \"uniform\", low = 0.02, high = 0.08
+                 (normal: mean, std | truncnormal: mean, std, low, high | lognormal: median, sigma |
+                  choice: values; per_ball = true on bearing.ball_diameter_m draws every ball's size)
+Outputs in DIR: results.csv/.parquet (a row per variant), summary.json, plots (error_vs_<key>.png,
+histogram_<output>.png), chunks/ (one file per finished chunk: reruns skip them).
+Examples in examples/studies/. On a cluster: --shard K/N (or Slurm's job-array variables) and
+`ballpass merge DIR...`; see examples/slurm/study-array.sh.")]
+pub struct Args {
+    pub study: PathBuf,
+    /// Output folder (default: the study file's name + _results, next to it).
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    #[arg(long, value_enum, default_value = "auto")]
+    pub backend: Backend,
+    /// Run shard K of N (1-based); default from SLURM_ARRAY_TASK_ID/COUNT, else 1/1.
+    #[arg(long, value_name = "K/N")]
+    pub shard: Option<String>,
+    /// Variants per chunk (default: [study] chunk, else 64).
+    #[arg(long)]
+    pub chunk: Option<usize>,
+    /// Print summary.json.
+    #[arg(long)]
+    pub json: bool,
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+pub fn run(a: Args) -> Result<()> {
+    let out = a.out.clone().unwrap_or_else(|| {
+        let stem = a.study.file_stem().map(|s| s.to_string_lossy().to_string()).unwrap_or_else(|| "study".into());
+        a.study.with_file_name(format!("{stem}_results"))
+    });
+    let shard = study::shard_from(a.shard.as_deref()).map_err(anyhow::Error::msg)?;
+    let opts = study::Options { out: out.clone(), backend: a.backend, shard, chunk: a.chunk, quiet: a.quiet };
+    let bar = if a.quiet { ProgressBar::hidden() } else { ProgressBar::new(1) };
+    bar.set_style(ProgressStyle::with_template("{spinner} [{bar:40}] {pos}/{len} chunks {msg} eta {eta}").expect("template").progress_chars("=> "));
+    let o = study::run(&a.study, &opts, &mut |done, total, what| {
+        bar.set_length(total as u64);
+        bar.set_position(done as u64);
+        bar.set_message(what.to_string());
+    });
+    bar.finish_and_clear();
+    let o = o?;
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&o.summary)?);
+        return Ok(());
+    }
+    println!(
+        "{} variants in {} chunks: ran {} chunks, {} already done; {} ({:.2} s, {:.4} variant·simulated-s per s on {})",
+        o.variants, o.chunks, o.ran_chunks, o.skipped_chunks, if o.complete { "complete" } else { "partial (other shards pending)" },
+        o.wall_seconds, o.throughput, o.backend
+    );
+    println!("results in {}", out.display());
+    if let Some(bp) = o.summary["by_point"].as_array() {
+        for p in bp.iter().take(40) {
+            let f = |k: &str| p[k]["mean"].as_f64().map(|v| format!("{v:+.3}")).unwrap_or_else(|| "—".into());
+            println!("  {}: ΔBPFO {} %  ΔBPFI {} %  (envelope {} / {} %)", p["parameters"], f("bpfo_relative_error_percent"), f("bpfi_relative_error_percent"), f("bpfo_envelope_relative_error_percent"), f("bpfi_envelope_relative_error_percent"));
+        }
+    }
+    Ok(())
+}
+
+/// Joins the outputs of study shards into one folder.
+#[derive(clap::Args, Debug)]
+#[command(after_help = "Example: ballpass merge runs/shard-1 runs/shard-2 runs/shard-3 --out runs/all")]
+pub struct MergeArgs {
+    /// Shard output folders of one study.
+    #[arg(required = true)]
+    pub dirs: Vec<PathBuf>,
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    #[arg(long)]
+    pub json: bool,
+}
+
+pub fn merge(a: MergeArgs) -> Result<()> {
+    let summary = study::merge(&a.dirs, &a.out)?;
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&summary)?);
+    } else {
+        println!("merged {} folders into {}: {} variants ({})", a.dirs.len(), a.out.display(), summary["variants"], if summary["complete"] == true { "complete" } else { "partial" });
+    }
+    Ok(())
+}
