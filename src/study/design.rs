@@ -59,7 +59,7 @@ impl Dist {
                 }
                 let mass = phi((high - mean) / std) - phi((low - mean) / std);
                 if mass < 1e-3 {
-                    return Err(bad(format!("[{low}, {high}] holds only {mass:.1e} of N({mean}, {std}): move the interval or widen std")));
+                    return Err(bad(format!("truncnormal: [{low}, {high}] holds only {mass:.1e} of N({mean}, {std}); move the interval or widen std")));
                 }
                 Dist::TruncNormal { mean, std, low, high }
             }

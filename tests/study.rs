@@ -1,0 +1,117 @@
+//! Studies: a 1024-variant Monte Carlo on the kernels (lavapipe on CI),
+//! reproduced exactly with another chunk size and by shards; clear errors
+//! for bad study files.
+
+use std::path::Path;
+use std::process::Command;
+
+fn ballpass(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_ballpass"))
+        .args(args)
+        .env("XDG_RUNTIME_DIR", std::env::temp_dir())
+        .output()
+        .unwrap()
+}
+
+fn ok(args: &[&str]) {
+    let o = ballpass(args);
+    assert!(o.status.success(), "ballpass {args:?}: {}", String::from_utf8_lossy(&o.stderr));
+}
+
+const MC: &str = r#"
+[study]
+preset = "niu2015"
+samples = 1024
+seed = 7
+name = "outer spall, uncertain friction and loads"
+[overrides]
+"defect.race" = "outer"
+"defect.angle_deg" = 100
+"simulation.settle_s" = 0.0003
+"simulation.duration_s" = 0.001
+"simulation.output_rate_hz" = 100000
+[[random]]
+key = "traction.mu_inf"
+distribution = "uniform"
+low = 0.02
+high = 0.08
+[[random]]
+key = "operating.axial_load_n"
+distribution = "truncnormal"
+mean = 2000
+std = 200
+low = 1500
+high = 2500
+[[random]]
+key = "bearing.ball_diameter_m"
+distribution = "normal"
+mean = 0.0127
+std = 2.5e-7
+per_ball = true
+"#;
+
+fn results(dir: &Path) -> String {
+    std::fs::read_to_string(dir.join("results.csv")).unwrap()
+}
+
+#[test]
+fn monte_carlo_of_1024_variants_is_reproduced_by_other_chunkings_and_shards() {
+    let tmp = tempfile::tempdir().unwrap();
+    let study = tmp.path().join("mc.toml");
+    std::fs::write(&study, MC).unwrap();
+    let s = study.to_str().unwrap();
+    let t0 = std::time::Instant::now();
+    let a = tmp.path().join("a");
+    ok(&["study", s, "--out", a.to_str().unwrap(), "--chunk", "256", "--quiet"]);
+    let once = t0.elapsed().as_secs_f64();
+    let summary: serde_json::Value = serde_json::from_slice(&std::fs::read(a.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["variants"], 1024);
+    assert_eq!(summary["diverged"], 0);
+    let bpfo = &summary["outputs"]["bpfo_hz_dynamic"];
+    println!(
+        "1024 variants in {once:.1} s; BPFO {:.2} ± {:.3} Hz (p5 {:.2}, p95 {:.2}); impact spacing std {:.3} %",
+        bpfo["mean"].as_f64().unwrap(),
+        bpfo["std"].as_f64().unwrap(),
+        bpfo["p5"].as_f64().unwrap(),
+        bpfo["p95"].as_f64().unwrap(),
+        summary["outputs"]["impact_spacing_std_percent"]["mean"].as_f64().unwrap_or(f64::NAN)
+    );
+    assert!(bpfo["std"].as_f64().unwrap() > 0.0, "the draws scatter the BPFO");
+    // Another chunk size: the same table, byte for byte.
+    let b = tmp.path().join("b");
+    ok(&["study", s, "--out", b.to_str().unwrap(), "--chunk", "100", "--quiet"]);
+    assert_eq!(results(&a), results(&b), "chunking changed the results");
+    // Two shards, merged.
+    let (s1, s2, m) = (tmp.path().join("s1"), tmp.path().join("s2"), tmp.path().join("m"));
+    ok(&["study", s, "--out", s1.to_str().unwrap(), "--chunk", "256", "--shard", "1/2", "--quiet"]);
+    ok(&["study", s, "--out", s2.to_str().unwrap(), "--chunk", "256", "--shard", "2/2", "--quiet"]);
+    ok(&["merge", s1.to_str().unwrap(), s2.to_str().unwrap(), "--out", m.to_str().unwrap()]);
+    assert_eq!(results(&a), results(&m), "sharding changed the results");
+    let merged: serde_json::Value = serde_json::from_slice(&std::fs::read(m.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(merged["outputs"], summary["outputs"]);
+    // Resuming skips the finished chunks.
+    let o = ballpass(&["study", s, "--out", a.to_str().unwrap(), "--chunk", "256"]);
+    assert!(String::from_utf8_lossy(&o.stdout).contains("ran 0 chunks, 4 already done"));
+}
+
+#[test]
+fn bad_study_files_get_clear_errors() {
+    let tmp = tempfile::tempdir().unwrap();
+    let check = |body: &str, needles: &[&str]| {
+        let p = tmp.path().join("bad.toml");
+        std::fs::write(&p, body).unwrap();
+        let o = ballpass(&["study", p.to_str().unwrap(), "--out", tmp.path().join("o").to_str().unwrap(), "--backend", "cpu"]);
+        assert_eq!(o.status.code(), Some(2), "{body}");
+        let e = String::from_utf8_lossy(&o.stderr);
+        for n in needles {
+            assert!(e.contains(n), "`{e}` lacks `{n}`");
+        }
+    };
+    check("[study]\npreset = \"niu2015\"\nsamplez = 3\n", &["samplez"]);
+    check("[study]\npreset = \"niu2015\"\n[[sweep]]\nkey = \"operating.shaft_speed\"\nvalues = [1, 2]\n", &["shaft_speed", "variant 0"]);
+    check("[study]\npreset = \"niu2015\"\nsamples = 4\n[[random]]\nkey = \"traction.mu_inf\"\ndistribution = \"normal\"\nmean = 0.05\nstd = -1\n", &["traction.mu_inf", "std"]);
+    check("[study]\npreset = \"niu2015\"\nsamples = 4\n[[random]]\nkey = \"traction.mu_inf\"\ndistribution = \"beta\"\n", &["beta", "uniform"]);
+    check("[study]\npreset = \"niu2015\"\nsamples = 4\n[[random]]\nkey = \"x.y\"\ndistribution = \"truncnormal\"\nmean = 0\nstd = 1\nlow = 10\nhigh = 11\n", &["truncnormal", "[10, 11]"]);
+    check("[study]\npreset = \"niu2015\"\n[[sweep]]\nkey = \"bearing.ball_diameter_m\"\nvalues = [0.0127, 0.02]\n", &["variant 1", "bearing.ball"]);
+    check("[study]\nbase = \"missing.toml\"\n", &["missing.toml"]);
+}
