@@ -19,6 +19,7 @@ pub mod bearing;
 pub mod cli;
 pub mod config;
 pub mod cpu;
+pub mod dataset;
 pub mod ensemble;
 pub mod gpu;
 pub mod integrate;

@@ -2,6 +2,7 @@
 
 mod bench;
 mod case_args;
+mod dataset;
 mod ensemble;
 mod envelope;
 mod kinematics;
@@ -52,7 +53,9 @@ pub enum Command {
     Bench(bench::Args),
     /// Parametric sweeps and Monte Carlo studies of BPF errors and scatter.
     Study(study::Args),
-    /// Join the outputs of study shards.
+    /// Labelled, physically simulated vibration datasets for fault-diagnosis classifiers.
+    Dataset(dataset::Args),
+    /// Join the outputs of study or dataset shards.
     Merge(study::MergeArgs),
 }
 
@@ -78,6 +81,7 @@ pub fn main() -> ExitCode {
         Command::Ensemble(a) => ensemble::run(a),
         Command::Bench(a) => bench::run(a),
         Command::Study(a) => study::run(a),
+        Command::Dataset(a) => dataset::run(a),
         Command::Merge(a) => study::merge(a),
     };
     match result {

@@ -89,6 +89,19 @@ pub struct MergeArgs {
 }
 
 pub fn merge(a: MergeArgs) -> Result<()> {
+    let manifest: serde_json::Value = std::fs::read(a.dirs[0].join("manifest.json"))
+        .ok()
+        .and_then(|b| serde_json::from_slice(&b).ok())
+        .ok_or_else(|| anyhow::anyhow!("{}: no manifest.json (not a study or dataset output)", a.dirs[0].display()))?;
+    if manifest["kind"] == "dataset" {
+        let report = crate::dataset::merge(&a.dirs, &a.out)?;
+        if a.json {
+            println!("{}", serde_json::to_string_pretty(&report)?);
+        } else {
+            println!("merged {} dataset folders into {}: {} simulations", a.dirs.len(), a.out.display(), report["examples"]);
+        }
+        return Ok(());
+    }
     let summary = study::merge(&a.dirs, &a.out)?;
     if a.json {
         println!("{}", serde_json::to_string_pretty(&summary)?);

@@ -12,5 +12,6 @@ pub mod input;
 pub mod kurtogram;
 pub mod peaks;
 pub mod plot;
+pub mod resample;
 pub mod synth;
 pub mod whiten;

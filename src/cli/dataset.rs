@@ -1,0 +1,71 @@
+use std::path::PathBuf;
+
+use anyhow::Result;
+use indicatif::{ProgressBar, ProgressStyle};
+
+use crate::config::Backend;
+use crate::dataset;
+
+/// Labelled, physically simulated vibration datasets for fault classifiers.
+#[derive(clap::Args, Debug)]
+#[command(after_help = "\
+A dataset file:
+  [dataset]  bearing = \"niu2015\", classes = [\"healthy\", \"outer\", \"inner\", \"ball\"] (or \"outer+inner\"),
+             examples_per_class = 100, seed = 1, sampling_rate_hz = 25600, segment_samples = 4096,
+             segments_per_example = 4, splits = { train = 0.7, validation = 0.15, test = 0.15 }, chunk = 32
+  [dataset.ranges]      \"operating.shaft_rpm\" = [1800, 6000], \"defect.width_m\" = [0.3e-3, 2.0e-3], …
+  [dataset.noise]       snr_db = [0, 20]
+  [dataset.sensor]      axis = \"y\", resonance_hz = 9000, damping_ratio = 0.05, gain = 1.0
+  [dataset.scatter]     ball_diameter_std_m = 2.5e-7
+  [dataset.simulation]  duration_s = 0.5, settle_s = 0.1      (overrides of the case's [simulation])
+  [dataset.overrides]   \"traction.mu_inf\" = 0.05
+Outputs in DIR: signals.npy (float32, rows × segment_samples: one row per segment), labels.parquet
+and labels.csv (a row per segment: example_id, segment, split, class, severity, every sampled
+parameter, BPFs, seed, RMS, kurtosis, envelope diagnosis), manifest.json, report.json; chunks/
+makes reruns resume. Splits are by simulation, stratified by class. See examples/datasets/.")]
+pub struct Args {
+    pub spec: PathBuf,
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    #[arg(long, value_enum, default_value = "auto")]
+    pub backend: Backend,
+    /// Run shard K of N (1-based); default from SLURM_ARRAY_TASK_ID/COUNT, else 1/1.
+    #[arg(long, value_name = "K/N")]
+    pub shard: Option<String>,
+    /// Print the report as JSON.
+    #[arg(long)]
+    pub json: bool,
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+pub fn run(a: Args) -> Result<()> {
+    let out = a.out.clone().unwrap_or_else(|| {
+        let stem = a.spec.file_stem().map(|s| s.to_string_lossy().to_string()).unwrap_or_else(|| "dataset".into());
+        a.spec.with_file_name(format!("{stem}_data"))
+    });
+    let shard = crate::study::shard_from(a.shard.as_deref()).map_err(anyhow::Error::msg)?;
+    let bar = if a.quiet { ProgressBar::hidden() } else { ProgressBar::new(1) };
+    bar.set_style(ProgressStyle::with_template("{spinner} [{bar:40}] {pos}/{len} chunks {msg} eta {eta}").expect("template").progress_chars("=> "));
+    let o = dataset::run(&a.spec, &dataset::Options { out: out.clone(), backend: a.backend, shard, quiet: a.quiet }, &mut |done, total, rate| {
+        bar.set_length(total as u64);
+        bar.set_position(done as u64);
+        bar.set_message(format!("{rate:.2} examples/s"));
+    });
+    bar.finish_and_clear();
+    let o = o?;
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&o.report)?);
+        return Ok(());
+    }
+    println!(
+        "{} simulations: ran {} chunks, {} already done ({:.1} s, {:.3} examples/s on {}); {}",
+        o.examples, o.ran_chunks, o.skipped_chunks, o.wall_seconds, o.examples_per_second, o.backend,
+        if o.complete { "complete" } else { "partial (other shards pending)" }
+    );
+    println!("counts per class and split: {}", o.report["counts"]);
+    println!("envelope diagnosis by label (confusion): {}", o.report["confusion"]);
+    println!("{}", o.report["note"].as_str().unwrap_or(""));
+    println!("data in {}", out.display());
+    Ok(())
+}

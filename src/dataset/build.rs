@@ -1,0 +1,228 @@
+//! A dataset spec expanded into its examples: class, split, drawn
+//! parameters and the case each simulates — from (seed, example index)
+//! alone, so that shards and reruns agree.
+
+use std::path::{Path, PathBuf};
+
+use rand::seq::SliceRandom;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, Normal};
+
+use super::spec::{DatasetFile, DatasetSpec};
+use crate::config::{self, Case};
+use crate::study::StudyError;
+
+#[derive(Clone, Debug)]
+pub struct Example {
+    pub index: usize,
+    pub class: String,
+    pub split: String,
+    pub case: Case,
+    /// Every sampled parameter, key by key.
+    pub params: Vec<(String, f64)>,
+    pub snr_db: Option<f64>,
+    pub seed: u64,
+}
+
+pub struct Build {
+    pub spec: DatasetSpec,
+    pub text: String,
+    pub examples: Vec<Example>,
+    /// The simulation's output rate (an integer divisor of the step rate, ≥ 2 × the dataset's).
+    pub sim_rate_hz: f64,
+    pub record_samples: usize,
+    pub segment_starts: Vec<usize>,
+}
+
+fn mix(seed: u64, a: u64, b: u64) -> u64 {
+    seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ a.wrapping_mul(0xBF58_476D_1CE4_E5B9) ^ b
+}
+
+const RACES: [&str; 3] = ["outer", "inner", "ball"];
+
+impl Build {
+    pub fn new(path: &Path) -> Result<Self, StudyError> {
+        let text = std::fs::read_to_string(path).map_err(|e| StudyError::Io { path: path.display().to_string(), message: e.to_string() })?;
+        Self::from_text(text, path)
+    }
+
+    fn from_text(text: String, path: &Path) -> Result<Self, StudyError> {
+        let file: DatasetFile = toml::from_str(&text).map_err(|e| StudyError::Parse { path: path.display().to_string(), message: e.to_string() })?;
+        let spec = file.dataset;
+        let bad = |m: String| StudyError::Invalid(m);
+        if spec.classes.is_empty() || spec.examples_per_class == 0 {
+            return Err(bad("dataset.classes must be non-empty and dataset.examples_per_class ≥ 1".into()));
+        }
+        for c in &spec.classes {
+            if c != "healthy" && !c.split('+').all(|r| RACES.contains(&r)) {
+                return Err(bad(format!("dataset.classes: `{c}` is not healthy, outer, inner, ball or a combination like outer+inner")));
+            }
+        }
+        let total: f64 = spec.splits.values().sum();
+        if spec.splits.values().any(|f| !(*f >= 0.0)) || (total - 1.0).abs() > 1e-6 {
+            return Err(bad(format!("dataset.splits must be fractions ≥ 0 that sum to 1 (they sum to {total})")));
+        }
+        if !(spec.sampling_rate_hz >= 1000.0) || spec.sampling_rate_hz.fract() != 0.0 {
+            return Err(bad(format!("dataset.sampling_rate_hz = {} must be a whole number of Hz ≥ 1000", spec.sampling_rate_hz)));
+        }
+        if spec.segment_samples < 64 || spec.segments_per_example == 0 {
+            return Err(bad("dataset.segment_samples must be ≥ 64 and segments_per_example ≥ 1".into()));
+        }
+        for (k, [lo, hi]) in &spec.ranges {
+            if !(lo <= hi) || !lo.is_finite() || !hi.is_finite() {
+                return Err(bad(format!("dataset.ranges.\"{k}\" = [{lo}, {hi}] needs finite low ≤ high")));
+            }
+        }
+        if let Some([lo, hi]) = spec.noise.snr_db {
+            if !(lo <= hi) {
+                return Err(bad(format!("dataset.noise.snr_db = [{lo}, {hi}] needs low ≤ high")));
+            }
+        }
+        if spec.sensor.axis != "y" && spec.sensor.axis != "z" {
+            return Err(bad(format!("dataset.sensor.axis = {:?} must be \"y\" or \"z\"", spec.sensor.axis)));
+        }
+        if let Some(f0) = spec.sensor.resonance_hz {
+            if !(f0 > 0.0 && f0 < 0.5 * spec.sampling_rate_hz) || !(spec.sensor.damping_ratio > 0.0) {
+                return Err(bad(format!("dataset.sensor.resonance_hz = {f0} must lie in (0, sampling_rate_hz/2) with damping_ratio > 0")));
+            }
+        }
+        // The bearing: a preset or a file next to the dataset file.
+        let (user, preset) = if config::is_preset(&spec.bearing) {
+            (toml::Table::new(), Some(spec.bearing.clone()))
+        } else {
+            let p = PathBuf::from(&spec.bearing);
+            let p = if p.is_absolute() { p } else { path.parent().unwrap_or(Path::new(".")).join(p) };
+            (config::read_table(&p)?, None)
+        };
+        let mut common: Vec<(Vec<String>, toml::Value)> = Vec::new();
+        for (k, v) in &spec.overrides {
+            common.push((k.split('.').map(str::to_string).collect(), v.clone()));
+        }
+        for (k, v) in &spec.simulation {
+            common.push((vec!["simulation".into(), k.clone()], v.clone()));
+        }
+        let base = config::resolve(user.clone(), preset.as_deref(), &common)?;
+        // Simulate at an integer divisor of the step rate at least twice the dataset's.
+        let fs = spec.sampling_rate_hz;
+        let step = base.simulation.step_s;
+        let sim_rate_hz = if spec.simulation.contains_key("output_rate_hz") {
+            base.simulation.output_rate_hz
+        } else {
+            let mut m = (1.0 / (step * 2.0 * fs)).floor().max(1.0) as u64;
+            loop {
+                let r = 1.0 / (step * m as f64);
+                if (r - r.round()).abs() < 1e-6 || m == 1 {
+                    break r.round();
+                }
+                m -= 1;
+            }
+        };
+        if sim_rate_hz < 2.0 * fs || sim_rate_hz.fract() != 0.0 {
+            return Err(bad(format!("the simulation's output rate {sim_rate_hz} Hz must be a whole number ≥ 2 × sampling_rate_hz = {}", 2.0 * fs)));
+        }
+        common.push((vec!["simulation".into(), "output_rate_hz".into()], toml::Value::Float(sim_rate_hz)));
+        let record_samples = (base.simulation.duration_s * fs).floor() as usize;
+        let segment_starts = super::sensor::segment_starts(record_samples, spec.segment_samples, spec.segments_per_example).map_err(|e| {
+            bad(format!("dataset.simulation.duration_s = {} s gives {record_samples} samples at {fs} Hz: {e}", base.simulation.duration_s))
+        })?;
+        // Splits: per class, a seeded shuffle of its examples, cut into
+        // quotas by largest remainders (train, validation, test, then others).
+        let n_cls = spec.classes.len();
+        let per = spec.examples_per_class;
+        let mut names: Vec<(String, f64)> = spec.splits.iter().map(|(k, v)| (k.clone(), *v)).collect();
+        let rank = |s: &str| ["train", "validation", "test"].iter().position(|x| *x == s).unwrap_or(3);
+        names.sort_by(|a, b| rank(&a.0).cmp(&rank(&b.0)).then(a.0.cmp(&b.0)));
+        let exact: Vec<f64> = names.iter().map(|(_, f)| f * per as f64).collect();
+        let mut quota: Vec<usize> = exact.iter().map(|x| x.floor() as usize).collect();
+        let mut left = per - quota.iter().sum::<usize>();
+        let mut by_rem: Vec<usize> = (0..names.len()).collect();
+        by_rem.sort_by(|&a, &b| (exact[b] - exact[b].floor()).total_cmp(&(exact[a] - exact[a].floor())).then(a.cmp(&b)));
+        for &i in by_rem.iter().cycle().take(names.len() * 2) {
+            if left == 0 {
+                break;
+            }
+            quota[i] += 1;
+            left -= 1;
+        }
+        let mut split_of = vec![String::new(); n_cls * per];
+        for c in 0..n_cls {
+            let mut order: Vec<usize> = (0..per).collect();
+            order.shuffle(&mut ChaCha8Rng::seed_from_u64(mix(spec.seed, 1, c as u64)));
+            let mut at = 0usize;
+            for ((name, _), q) in names.iter().zip(&quota) {
+                for &k in &order[at..at + q] {
+                    split_of[k * n_cls + c] = name.clone();
+                }
+                at += q;
+            }
+        }
+        let mut examples = Vec::with_capacity(n_cls * per);
+        for e in 0..n_cls * per {
+            let class = spec.classes[e % n_cls].clone();
+            let seed = mix(spec.seed, 2, e as u64);
+            let mut rng = ChaCha8Rng::seed_from_u64(seed);
+            let mut params = Vec::new();
+            let mut o = common.clone();
+            let mut defect_keys = Vec::new();
+            for (k, [lo, hi]) in &spec.ranges {
+                let v = lo + (hi - lo) * rng.random::<f64>();
+                params.push((k.clone(), v));
+                if k.starts_with("defect.") {
+                    defect_keys.push((k.trim_start_matches("defect.").to_string(), v));
+                } else {
+                    o.push((k.split('.').map(str::to_string).collect(), toml::Value::Float(v)));
+                }
+            }
+            for (k, vals) in &spec.choices {
+                if vals.is_empty() {
+                    return Err(bad(format!("dataset.choices.\"{k}\" is empty")));
+                }
+                let v = vals[rng.random_range(0..vals.len())].clone();
+                if let Some(f) = v.as_float().or_else(|| v.as_integer().map(|i| i as f64)) {
+                    params.push((k.clone(), f));
+                }
+                o.push((k.split('.').map(str::to_string).collect(), v));
+            }
+            let mut defects = Vec::new();
+            if class != "healthy" {
+                for (d, race) in class.split('+').enumerate() {
+                    let mut t = toml::Table::new();
+                    t.insert("race".into(), toml::Value::String(race.into()));
+                    let angle = 360.0 * rng.random::<f64>();
+                    t.insert("angle_deg".into(), toml::Value::Float(angle));
+                    params.push((format!("defect{d}.angle_deg"), angle));
+                    if race == "ball" {
+                        let z = base.bearing.balls as i64;
+                        let b = rng.random_range(1..=z);
+                        t.insert("ball".into(), toml::Value::Integer(b));
+                        params.push((format!("defect{d}.ball"), b as f64));
+                    }
+                    for (k, v) in &defect_keys {
+                        // Each defect of a combination draws its own size.
+                        let v = if d == 0 { *v } else {
+                            let [lo, hi] = spec.ranges[&format!("defect.{k}")];
+                            lo + (hi - lo) * rng.random::<f64>()
+                        };
+                        t.insert(k.clone(), toml::Value::Float(v));
+                        if d > 0 {
+                            params.push((format!("defect{d}.{k}"), v));
+                        }
+                    }
+                    defects.push(toml::Value::Table(t));
+                }
+            }
+            o.push((vec!["defect".into()], toml::Value::Array(defects)));
+            if let Some(sd) = spec.scatter.ball_diameter_std_m {
+                let z = base.bearing.balls as usize;
+                let nd = Normal::new(0.0, sd).map_err(|e| bad(format!("dataset.scatter.ball_diameter_std_m: {e}")))?;
+                let dev: Vec<toml::Value> = (0..z).map(|_| toml::Value::Float(nd.sample(&mut rng))).collect();
+                o.push((vec!["bearing".into(), "ball_diameter_deviations_m".into()], toml::Value::Array(dev)));
+            }
+            let snr_db = spec.noise.snr_db.map(|[lo, hi]| lo + (hi - lo) * rng.random::<f64>());
+            let case = config::resolve(user.clone(), preset.as_deref(), &o).map_err(|err| bad(format!("example {e} ({class}): {err}")))?;
+            examples.push(Example { index: e, class, split: split_of[e].clone(), case, params, snr_db, seed });
+        }
+        Ok(Build { spec, text, examples, sim_rate_hz, record_samples, segment_starts })
+    }
+}

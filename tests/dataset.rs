@@ -1,0 +1,95 @@
+//! Datasets: generated on the kernels (lavapipe on CI), loaded by numpy and
+//! pandas, byte-identical on rerun, equal when sharded and merged.
+
+use std::path::Path;
+use std::process::Command;
+
+const SPEC: &str = r#"
+[dataset]
+bearing = "niu2015"
+classes = ["healthy", "outer", "inner", "ball"]
+examples_per_class = 2
+seed = 3
+sampling_rate_hz = 25600
+segment_samples = 512
+segments_per_example = 2
+chunk = 4
+splits = { train = 0.5, validation = 0.5, test = 0.0 }
+[dataset.choices]
+"operating.shaft_rpm" = [3000, 6000]
+[dataset.ranges]
+"defect.width_m" = [0.5e-3, 1.5e-3]
+"operating.axial_load_n" = [1500, 2000]
+[dataset.noise]
+snr_db = [10, 20]
+[dataset.simulation]
+duration_s = 0.045
+settle_s = 0.005
+"#;
+
+fn ballpass(args: &[&str]) {
+    let o = Command::new(env!("CARGO_BIN_EXE_ballpass")).args(args).env("XDG_RUNTIME_DIR", std::env::temp_dir()).output().unwrap();
+    assert!(o.status.success(), "ballpass {args:?}: {}", String::from_utf8_lossy(&o.stderr));
+}
+
+fn python_ready() {
+    let ok = |c: &mut Command| c.output().map(|o| o.status.success()).unwrap_or(false);
+    if !ok(Command::new("python3").args(["-c", "import numpy, pandas, pyarrow"])) {
+        assert!(
+            ok(Command::new("python3").args(["-m", "pip", "install", "-q", "numpy", "pandas", "pyarrow"])),
+            "numpy, pandas and pyarrow are needed and `pip install` failed"
+        );
+    }
+}
+
+fn same(a: &Path, b: &Path, files: &[&str]) {
+    for f in files {
+        assert_eq!(std::fs::read(a.join(f)).unwrap(), std::fs::read(b.join(f)).unwrap(), "{f} differs");
+    }
+}
+
+#[test]
+fn dataset_loads_in_python_reruns_identically_and_merges_from_shards() {
+    let tmp = tempfile::tempdir().unwrap();
+    let spec = tmp.path().join("small.toml");
+    std::fs::write(&spec, SPEC).unwrap();
+    let s = spec.to_str().unwrap();
+    let (a, b) = (tmp.path().join("a"), tmp.path().join("b"));
+    ballpass(&["dataset", s, "--out", a.to_str().unwrap(), "--quiet"]);
+    python_ready();
+    let check = r#"
+import json, sys
+import numpy as np, pandas as pd
+d = sys.argv[1]
+x = np.load(d + "/signals.npy")
+m = json.load(open(d + "/manifest.json"))
+labels = pd.read_parquet(d + "/labels.parquet")
+csv = pd.read_csv(d + "/labels.csv")
+assert x.dtype == np.float32 and x.flags["C_CONTIGUOUS"], x.dtype
+assert x.shape == (16, 512) == tuple(m["signals"]["shape"]), x.shape
+assert len(labels) == len(csv) == 16
+assert list(labels["example_id"]) == list(csv["example_id"])
+assert sorted(labels["class"].unique()) == ["ball", "healthy", "inner", "outer"]
+assert sorted(labels["operating.shaft_rpm"].unique()) == [3000, 6000]
+per_class = labels[labels.segment == 0].groupby("class").size().to_dict()
+counts = {k: sum(v.values()) for k, v in m["class_counts"].items()}
+assert per_class == counts == {"ball": 2, "healthy": 2, "inner": 2, "outer": 2}, (per_class, counts)
+# No simulation in two splits (segments of one example stay together).
+assert labels.groupby("example_id")["split"].nunique().max() == 1
+assert set(labels["split"]) == {"train", "validation"}
+assert labels[labels["class"] == "healthy"]["severity_width_m"].isna().all()
+assert np.isfinite(x).all() and (x.std(axis=1) > 0).all()
+print("python ok:", x.shape, dict(labels.groupby(["class", "split"]).size()))
+"#;
+    let py = Command::new("python3").args(["-c", check, a.to_str().unwrap()]).output().unwrap();
+    println!("{}", String::from_utf8_lossy(&py.stdout));
+    assert!(py.status.success(), "{}", String::from_utf8_lossy(&py.stderr));
+    let files = ["signals.npy", "labels.parquet", "labels.csv", "manifest.json", "report.json"];
+    ballpass(&["dataset", s, "--out", b.to_str().unwrap(), "--quiet"]);
+    same(&a, &b, &files);
+    let (s1, s2, m) = (tmp.path().join("s1"), tmp.path().join("s2"), tmp.path().join("m"));
+    ballpass(&["dataset", s, "--out", s1.to_str().unwrap(), "--shard", "1/2", "--quiet"]);
+    ballpass(&["dataset", s, "--out", s2.to_str().unwrap(), "--shard", "2/2", "--quiet"]);
+    ballpass(&["merge", s1.to_str().unwrap(), s2.to_str().unwrap(), "--out", m.to_str().unwrap()]);
+    same(&a, &m, &["signals.npy", "labels.parquet", "labels.csv", "report.json"]);
+}
