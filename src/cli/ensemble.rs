@@ -124,13 +124,24 @@ pub fn run(mut a: Args) -> Result<()> {
         if diverged > 0 { format!(", {diverged} diverged") } else { String::new() }
     );
     let keys: Vec<String> = axes.iter().map(|x| x.key()).collect();
-    println!("{:>4}  {:>24}  {:>10} {:>10} {:>10} {:>8} {:>8}", "#", keys.join(", "), "orbit", "BPFO", "BPFI", "ΔBPFO%", "skid%");
+    println!(
+        "{:>4}  {:>24}  {:>9} {:>10} {:>10} {:>10} {:>8} {:>8}  {}",
+        "#", keys.join(", "), "orbit", "BPFO dyn", "BPFO env", "BPFI dyn", "ΔBPFO%", "skid%", "diagnosis"
+    );
     for r in &results {
         let p: Vec<String> = params[r.index].iter().map(|(_, v)| v.to_string()).collect();
         match (&r.summary, &r.diverged) {
             (Some(s), _) => println!(
-                "{:>4}  {:>24}  {:>10.3} {:>10.3} {:>10.3} {:>+8.3} {:>+8.3}",
-                r.index, p.join(", "), s.ball_orbit_speed_rad_s, s.bpfo_hz_dynamic, s.bpfi_hz_dynamic, s.bpfo_relative_error_percent, s.skidding_percent
+                "{:>4}  {:>24}  {:>9.3} {:>10.3} {:>10} {:>10.3} {:>+8.3} {:>+8.3}  {}",
+                r.index,
+                p.join(", "),
+                s.ball_orbit_speed_rad_s,
+                s.bpfo_hz_dynamic,
+                s.envelope.bpfo_hz_envelope.map(|v| format!("{v:.3}")).unwrap_or_else(|| "—".into()),
+                s.bpfi_hz_dynamic,
+                s.bpfo_relative_error_percent,
+                s.skidding_percent,
+                s.envelope.envelope_diagnosis.as_deref().unwrap_or("—")
             ),
             (None, Some(d)) => println!("{:>4}  {:>24}  {d}", r.index, p.join(", ")),
             _ => {}

@@ -9,6 +9,7 @@ mod kinematics;
 mod quasistatic;
 mod simulate;
 mod study;
+mod validate;
 
 use std::process::ExitCode;
 
@@ -57,6 +58,8 @@ pub enum Command {
     Dataset(dataset::Args),
     /// Join the outputs of study or dataset shards.
     Merge(study::MergeArgs),
+    /// The long validations against the paper (minutes): Fig. 12, step halving, spall crossing.
+    Validate(validate::Args),
 }
 
 /// Entry point of the binary.
@@ -83,6 +86,7 @@ pub fn main() -> ExitCode {
         Command::Study(a) => study::run(a),
         Command::Dataset(a) => dataset::run(a),
         Command::Merge(a) => study::merge(a),
+        Command::Validate(a) => validate::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
