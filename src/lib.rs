@@ -15,6 +15,10 @@
 //! - [`io`]: .npy, plots and other files;
 //! - [`cli`]: the `ballpass` command.
 
+// Comparisons are written `!(x > 0.0)` on purpose: they reject NaN.
+// Index loops over state components mirror the WGSL kernels line by line.
+#![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop, clippy::too_many_arguments, clippy::type_complexity)]
+
 pub mod bearing;
 pub mod cli;
 pub mod config;

@@ -78,6 +78,8 @@ pub fn run(mut a: Args) -> Result<()> {
     let bar = if a.quiet { ProgressBar::hidden() } else { ProgressBar::new(cases.len() as u64) };
     bar.set_style(ProgressStyle::with_template("{spinner} [{bar:40}] {pos}/{len} variants {msg} eta {eta}").expect("template").progress_chars("=> "));
     let start = std::time::Instant::now();
+    // Chunks arrive as they are read back, so that a failing device keeps them.
+    let mut kept: Vec<ensemble::VariantResult> = Vec::new();
     let results = ensemble::run_ensemble(
         &cases,
         &mut sel,
@@ -86,12 +88,22 @@ pub fn run(mut a: Args) -> Result<()> {
             bar.set_position(p.variants_done as u64);
             bar.set_message(format!("(step {}/{}) {:.3} simulated s/s", p.steps_done, p.steps, p.simulated_per_wall));
         },
-        &mut |_| {},
+        &mut |chunk| kept.extend_from_slice(chunk),
     );
     bar.finish_and_clear();
-    let results = results.map_err(anyhow::Error::msg)?;
-    let wall = start.elapsed().as_secs_f64();
     let plan = ensemble::common_plan(&cases).map_err(anyhow::Error::msg)?;
+    let results = match results {
+        Ok(r) => r,
+        Err(e) => {
+            if let (Some(dir), false) = (&a.out, kept.is_empty()) {
+                let info = json!({"backend": sel.backend, "adapter": sel.adapter, "error": e, "variants": cases.len(), "kept": kept.len()});
+                ensemble::files::write(dir, &kept, &params, &info, cases[0].simulation.output_rate_hz)?;
+                eprintln!("kept the {} variants read back before the failure in {}", kept.len(), dir.display());
+            }
+            anyhow::bail!("{e}");
+        }
+    };
+    let wall = start.elapsed().as_secs_f64();
     let balls: usize = cases.iter().map(|c| c.bearing.balls as usize).sum();
     let run_info = json!({
         "backend": sel.backend,
@@ -125,8 +137,8 @@ pub fn run(mut a: Args) -> Result<()> {
     );
     let keys: Vec<String> = axes.iter().map(|x| x.key()).collect();
     println!(
-        "{:>4}  {:>24}  {:>9} {:>10} {:>10} {:>10} {:>8} {:>8}  {}",
-        "#", keys.join(", "), "orbit", "BPFO dyn", "BPFO env", "BPFI dyn", "ΔBPFO%", "skid%", "diagnosis"
+        "{:>4}  {:>24}  {:>9} {:>10} {:>10} {:>10} {:>8} {:>8}  diagnosis",
+        "#", keys.join(", "), "orbit", "BPFO dyn", "BPFO env", "BPFI dyn", "ΔBPFO%", "skid%"
     );
     for r in &results {
         let p: Vec<String> = params[r.index].iter().map(|(_, v)| v.to_string()).collect();

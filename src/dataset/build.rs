@@ -83,7 +83,7 @@ impl Build {
             return Err(bad(format!("dataset.sensor.axis = {:?} must be \"y\" or \"z\"", spec.sensor.axis)));
         }
         if let Some(f0) = spec.sensor.resonance_hz {
-            if !(f0 > 0.0 && f0 < 0.5 * spec.sampling_rate_hz) || !(spec.sensor.damping_ratio > 0.0) {
+            if !(f0 > 0.0 && f0 < 0.5 * spec.sampling_rate_hz && spec.sensor.damping_ratio > 0.0) {
                 return Err(bad(format!("dataset.sensor.resonance_hz = {f0} must lie in (0, sampling_rate_hz/2) with damping_ratio > 0")));
             }
         }

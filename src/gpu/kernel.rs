@@ -138,7 +138,7 @@ impl Engine for GpuEngine {
     fn max_variants(&self) -> usize {
         let l = &self.ctx.limits;
         let plan_bytes = 64 * size_of::<GpuBall>() as u64;
-        let by_buffer = (l.max_storage_buffer_binding_size as u64).min(l.max_buffer_size) / plan_bytes.max(1);
+        let by_buffer = l.max_storage_buffer_binding_size.min(l.max_buffer_size) / plan_bytes.max(1);
         let by_dispatch = l.max_compute_workgroups_per_dimension as u64 * l.max_compute_workgroups_per_dimension as u64;
         by_buffer.min(by_dispatch).min(1 << 20) as usize
     }
@@ -171,12 +171,12 @@ impl Engine for GpuEngine {
         let mut plan = plan.clone();
         plan.impact_capacity = 64 + self.max_steps / 32;
         let per = self.bytes_per_variant(self.lanes, &plan);
-        let limit = (self.ctx.limits.max_storage_buffer_binding_size as u64).min(self.ctx.limits.max_buffer_size);
+        let limit = self.ctx.limits.max_storage_buffer_binding_size.min(self.ctx.limits.max_buffer_size);
         if per * self.variants as u64 > limit {
             return Err(EngineError::Setup(format!(
                 "{} variants need {} MB in one buffer; the adapter allows {} MB (the ensemble splits into chunks below this)",
                 self.variants,
-                per * self.variants as u64 >> 20,
+                (per * self.variants as u64) >> 20,
                 limit >> 20
             )));
         }

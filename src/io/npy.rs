@@ -22,14 +22,14 @@ pub fn write_f64(path: &Path, data: &[f64]) -> std::io::Result<()> {
 
 /// A C-ordered 2-D float32 array of `rows` × `data.len()/rows`.
 pub fn write_f32_2d(path: &Path, rows: usize, data: &[f32]) -> std::io::Result<()> {
-    let cols = if rows == 0 { 0 } else { data.len() / rows };
+    let cols = data.len().checked_div(rows).unwrap_or(0);
     assert_eq!(rows * cols, data.len(), "ragged 2-D array");
     super::write_atomic(path, &encode(&[rows as u64, cols as u64], data)?)
 }
 
 /// A C-ordered 2-D float64 array.
 pub fn write_f64_2d(path: &Path, rows: usize, data: &[f64]) -> std::io::Result<()> {
-    let cols = if rows == 0 { 0 } else { data.len() / rows };
+    let cols = data.len().checked_div(rows).unwrap_or(0);
     assert_eq!(rows * cols, data.len(), "ragged 2-D array");
     super::write_atomic(path, &encode(&[rows as u64, cols as u64], data)?)
 }
