@@ -44,16 +44,20 @@ pub fn write(dir: &Path, meta: &Meta, rows: &[Value]) -> Result<(), String> {
         ] {
             // Curves: one per combination of the other axes' values.
             let mut curves: BTreeMap<String, BTreeMap<usize, (f64, Vec<f64>, Vec<f64>)>> = BTreeMap::new();
+            let envelope = stem == "envelope_error";
             for r in &ok {
+                // An envelope line counts only for the defect that makes it:
+                // BPFO for an outer-race spall, BPFI for an inner-race one.
+                let defects = r["defects"].as_str().unwrap_or("");
                 let p = r["point"].as_u64().unwrap_or(0) as usize;
                 let Some(values) = meta.points.get(p) else { continue };
                 let others: Vec<String> = meta.sweep_keys.iter().zip(values).enumerate().filter(|(b, _)| *b != a).map(|(_, (k, v))| format!("{k} = {}", label(v))).collect();
                 let x = toml_num(&values[a]).unwrap_or(f64::NAN);
                 let e = curves.entry(others.join(", ")).or_default().entry(p).or_insert((x, Vec::new(), Vec::new()));
-                if let Some(v) = num(&r[outputs[0]]) {
+                if let Some(v) = num(&r[outputs[0]]).filter(|_| !envelope || defects.contains("outer")) {
                     e.1.push(v);
                 }
-                if let Some(v) = num(&r[outputs[1]]) {
+                if let Some(v) = num(&r[outputs[1]]).filter(|_| !envelope || defects.contains("inner")) {
                     e.2.push(v);
                 }
             }
@@ -77,6 +81,31 @@ pub fn write(dir: &Path, meta: &Meta, rows: &[Value]) -> Result<(), String> {
             }
             let title = format!("{}: relative error of the BPFs, {what}", meta.name.as_deref().unwrap_or("study"));
             xy(&dir.join(format!("{stem}_vs_{}.png", file_key(key))), &title, key, "Δf = (f_d − f_p)/f_p [%]", &series)?;
+        }
+    }
+    // Spread of the impact spacing (the '1–2 % slip' of the literature) against each swept parameter.
+    for (a, key) in meta.sweep_keys.iter().enumerate() {
+        if !meta.points.iter().all(|p| p[a].is_float() || p[a].is_integer()) {
+            continue;
+        }
+        let mut curves: BTreeMap<String, Vec<(f64, f64)>> = BTreeMap::new();
+        for r in &ok {
+            let p = r["point"].as_u64().unwrap_or(0) as usize;
+            let (Some(values), Some(v)) = (meta.points.get(p), num(&r["impact_spacing_std_percent"])) else { continue };
+            let others: Vec<String> = meta.sweep_keys.iter().zip(values).enumerate().filter(|(b, _)| *b != a).map(|(_, (k, v))| format!("{k} = {}", label(v))).collect();
+            curves.entry(others.join(", ")).or_default().push((toml_num(&values[a]).unwrap_or(f64::NAN), v));
+        }
+        let series: Vec<XySeries> = curves
+            .into_iter()
+            .enumerate()
+            .map(|(i, (name, mut pts))| {
+                pts.sort_by(|p, q| p.0.total_cmp(&q.0));
+                XySeries { label: if name.is_empty() { "impact spacing".into() } else { name }, points: pts, color: PALETTE[i % PALETTE.len()] }
+            })
+            .collect();
+        if !series.is_empty() {
+            let title = format!("{}: spread of the impact spacing", meta.name.as_deref().unwrap_or("study"));
+            xy(&dir.join(format!("impact_spacing_vs_{}.png", file_key(key))), &title, key, "standard deviation / mean [%]", &series)?;
         }
     }
     if meta.samples > 1 {

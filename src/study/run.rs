@@ -70,9 +70,11 @@ fn chunk_path(dir: &Path, c: usize) -> PathBuf {
 }
 
 /// The row of one variant: its parameters, every output, a diverged flag.
-pub fn row(design: &Design, r: &VariantResult, values: &[(String, toml::Value)]) -> Value {
+pub fn row(design: &Design, r: &VariantResult, values: &[(String, toml::Value)], case: &crate::config::Case) -> Value {
     let mut o = Map::new();
     o.insert("index".into(), json!(r.index));
+    let races: Vec<String> = case.active_defects().map(|d| format!("{:?}", d.race).to_lowercase()).collect();
+    o.insert("defects".into(), json!(if races.is_empty() { "none".to_string() } else { races.join("+") }));
     o.insert("point".into(), json!(design.point_of(r.index)));
     o.insert("sample".into(), json!(r.index % design.samples));
     for (k, v) in values {
@@ -169,7 +171,7 @@ pub fn run(study_file: &Path, opts: &Options, progress: &mut dyn FnMut(usize, us
             .map(|r| {
                 let mut r = r.clone();
                 r.index += range.start;
-                row(&design, &r, &cases[r.index].1)
+                row(&design, &r, &cases[r.index].1, &cases[r.index].0)
             })
             .collect();
         let body = json!({"study_hash": hash, "chunk": c, "variants": [range.start, range.end], "rows": rows});
