@@ -5,7 +5,7 @@
 
 #import ballpass::layout::{GpuCrossing, GpuImpact}
 #import ballpass::bindings::{run, params, taps, balls, bodies, fir, signal, impacts, VID, P}
-#import ballpass::math::{kahan, not_finite, PI, TWO_PI_HI, TWO_PI_LO}
+#import ballpass::math::{kahan, not_finite, atan_acc, PI, TWO_PI_HI, TWO_PI_LO}
 #import ballpass::ball::{Bodies, BallOutput, DefectProbe, ball_forces, bodies_derivative, spall_of}
 #import ballpass::cage::CageMotion
 
@@ -341,7 +341,7 @@ fn main(@builtin(local_invocation_index) li: u32, @builtin(workgroup_id) wid: ve
         // Sums at the output instants.
         let instant = n >= run.settle_steps && n < run.end_window && (n - run.settle_steps) % run.decimation == 0u;
         if live && is_ball && instant {
-            let vals = array<f32, 4>(probe.inner_angle, probe.outer_angle, probe.inner_load, probe.outer_load);
+            let vals = array<f32, 4>(atan_acc(probe.inner_angle_tan), atan_acc(probe.outer_angle_tan), probe.inner_load, probe.outer_load);
             for (var k = 0u; k < 4u; k++) {
                 let r = kahan(vec2<f32>(sums[k], sums_c[k]), vals[k], one);
                 sums[k] = r.x;

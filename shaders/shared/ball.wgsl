@@ -34,8 +34,8 @@ struct BallOutput {
     cage_reaction: vec3<f32>,
     inner_load: f32,
     outer_load: f32,
-    inner_angle: f32,
-    outer_angle: f32,
+    inner_angle_tan: f32,
+    outer_angle_tan: f32,
     inner_defect: DefectProbe,
     outer_defect: DefectProbe,
 }
@@ -211,8 +211,8 @@ fn ball_forces(j: u32, s: array<f32, 13>, has_spall: bool, b: Bodies) -> BallOut
     out.cage_reaction = vec3<f32>(-p_yz.x, -p_yz.y, fp.cage_torque);
     out.inner_load = ci.f.load;
     out.outer_load = co.f.load;
-    out.inner_angle = ci.f.angle;
-    out.outer_angle = co.f.angle;
+    out.inner_angle_tan = ci.f.angle_tan;
+    out.outer_angle_tan = co.f.angle_tan;
     out.inner_defect = ci.probe;
     out.outer_defect = co.probe;
     return out;

@@ -5,7 +5,7 @@
 #import ballpass::layout::GpuRace
 #import ballpass::bindings::P
 #import ballpass::math::sin_cos
-#import ballpass::traction::mu_over_u
+#import ballpass::traction::mu_over_u_sq
 #import ballpass::defect::PitContacts
 
 struct BallMotion {
@@ -28,7 +28,7 @@ struct ContactGeometry {
     deflection: f32,
     normal: vec3<f32>,
     across: vec3<f32>,
-    angle: f32,
+    angle_tan: f32,
     centre_offset: vec3<f32>,
 }
 
@@ -36,7 +36,7 @@ struct ContactForce {
     force: vec3<f32>,
     moment: vec3<f32>,
     load: f32,
-    angle: f32,
+    angle_tan: f32,
     deflection: f32,
 }
 
@@ -59,7 +59,7 @@ fn geometry(race: GpuRace, ball: BallMotion, rm: RaceMotion) -> ContactGeometry 
     g.deflection = distance - (race.free_distance - ball.radius_offset);
     g.normal = r_bc / distance;
     g.across = vec3<f32>(-er, 0.0, 0.0) + n_rho * ex;
-    g.angle = ballpass::math::atan_acc(axial / radial);
+    g.angle_tan = axial / radial;
     g.centre_offset = vec3<f32>(ball.x - u.x, -ut, a);
     return g;
 }
@@ -98,8 +98,7 @@ fn traction(race: GpuRace, ball: BallMotion, rm: RaceMotion, g: ContactGeometry,
         let d = groove + m * fd;
         let uu = u_zero + cross(w, d);
         let ut = uu - m * dot(uu, m);
-        let speed = length(ut);
-        let fk = ut * (mu_over_u(kind, tc[0], tc[1], tc[2], tc[3], tc[4], speed) * load * P.strip_weight[k]);
+        let fk = ut * (mu_over_u_sq(kind, tc[0], tc[1], tc[2], tc[3], tc[4], dot(ut, ut)) * load * P.strip_weight[k]);
         force += fk;
         moment += cross(d, fk);
         let sn = sk * scd.y + ck * scd.x;
@@ -112,7 +111,7 @@ fn traction(race: GpuRace, ball: BallMotion, rm: RaceMotion, g: ContactGeometry,
 fn force(race: GpuRace, ball: BallMotion, rm: RaceMotion, g: ContactGeometry) -> ContactForce {
     let deflection = g.deflection;
     if deflection <= 0.0 {
-        return no_force(g.angle, deflection);
+        return no_force(g.angle_tan, deflection);
     }
     let rate = dot(g.normal, ball.velocity - rm.velocity);
     let sqrt_d = sqrt(deflection);
@@ -124,7 +123,7 @@ fn force(race: GpuRace, ball: BallMotion, rm: RaceMotion, g: ContactGeometry) ->
         f += t.force;
         m += t.moment;
     }
-    return ContactForce(f, m, load, g.angle, deflection);
+    return ContactForce(f, m, load, g.angle_tan, deflection);
 }
 
 struct PittedForce {
@@ -158,5 +157,5 @@ fn pitted_force(race: GpuRace, ball: BallMotion, rm: RaceMotion, g: ContactGeome
         f += t.force;
         m += t.moment;
     }
-    return PittedForce(ContactForce(f, m, total, g.angle, g.deflection), loads[0], loads[1], loads[2]);
+    return PittedForce(ContactForce(f, m, total, g.angle_tan, g.deflection), loads[0], loads[1], loads[2]);
 }

@@ -16,3 +16,11 @@ fn mu_over_u(kind: u32, mu_a: f32, mu_b: f32, mu_c: f32, mu_d: f32, mu_e: f32, u
     }
     return mu_a * tanh(x) / u;
 }
+
+// μ(u)/u from u²: the simple curve's linear part needs no square root.
+fn mu_over_u_sq(kind: u32, mu_a: f32, mu_b: f32, mu_c: f32, mu_d: f32, mu_e: f32, u_sq: f32) -> f32 {
+    if kind == 0u && u_sq < mu_b * mu_b {
+        return mu_a / mu_b;
+    }
+    return mu_over_u(kind, mu_a, mu_b, mu_c, mu_d, mu_e, sqrt(u_sq));
+}

@@ -212,7 +212,7 @@ pub fn advance(p: &GpuParams, model: &Model<f32>, run: &GpuRun, taps: &[f32], st
             for j in 0..z {
                 let bl = &mut st.balls[j];
                 let pr = &probe[j];
-                for (k, v) in [pr.inner_angle, pr.outer_angle, pr.inner_load, pr.outer_load].into_iter().enumerate() {
+                for (k, v) in [pr.inner_angle_tan.atan(), pr.outer_angle_tan.atan(), pr.inner_load, pr.outer_load].into_iter().enumerate() {
                     kahan_add(&mut bl.sums[k], &mut bl.sums_c[k], v, one);
                 }
             }

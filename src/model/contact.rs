@@ -41,8 +41,9 @@ pub struct ContactGeometry<T> {
     pub normal: Vec3<T>,
     /// In-plane unit vector ⟂ ê across the groove (the ellipse's major axis).
     pub across: Vec3<T>,
-    /// α = atan(r_bc,axial / r_bc,radial) (Eq. 5).
-    pub angle: T,
+    /// tan α = r_bc,axial / r_bc,radial (Eq. 5); the arctangent is taken
+    /// only where an angle is reported, off the hot path.
+    pub angle_tan: T,
     /// Ball centre relative to the race centre.
     pub centre_offset: Vec3<T>,
 }
@@ -71,7 +72,7 @@ pub fn geometry<T: Real>(p: &Params<T>, race: &RaceParams<T>, ball: &BallMotion<
         deflection: distance - (race.free_distance - ball.radius_offset),
         normal,
         across,
-        angle: (axial / radial).atan(),
+        angle_tan: axial / radial,
         centre_offset: Vec3::new(ball.x - u.x, -ut, a),
     }
 }
@@ -83,13 +84,14 @@ pub struct ContactForce<T> {
     pub moment: Vec3<T>,
     /// Total normal load Q (elastic + damping, clipped at zero).
     pub load: T,
-    pub angle: T,
+    /// tan of the contact angle.
+    pub angle_tan: T,
     pub deflection: T,
 }
 
 impl<T: Real> ContactForce<T> {
-    pub fn none(angle: T, deflection: T) -> Self {
-        Self { force: Vec3::zeros(), moment: Vec3::zeros(), load: T::zero(), angle, deflection }
+    pub fn none(angle_tan: T, deflection: T) -> Self {
+        Self { force: Vec3::zeros(), moment: Vec3::zeros(), load: T::zero(), angle_tan, deflection }
     }
 }
 
@@ -106,7 +108,7 @@ pub fn force<T: Real>(
     normal: Vec3<T>,
 ) -> ContactForce<T> {
     if deflection <= T::zero() {
-        return ContactForce::none(g.angle, deflection);
+        return ContactForce::none(g.angle_tan, deflection);
     }
     // δ̇ = ê·(v_ball − v_race): the groove-centre circle is axisymmetric, so
     // the race's spin does not change the distance.
@@ -120,7 +122,7 @@ pub fn force<T: Real>(
         f += tf;
         m += tm;
     }
-    ContactForce { force: f, moment: m, load, angle: g.angle, deflection }
+    ContactForce { force: f, moment: m, load, angle_tan: g.angle_tan, deflection }
 }
 
 /// Traction over strips whose centres follow the groove across the contact
@@ -157,8 +159,7 @@ pub fn traction<T: Real>(
         let d = groove + m * fd;
         let u = u0 + w.cross(&d);
         let ut = u - m * u.dot(&m);
-        let speed = ut.norm();
-        let fk = ut * (p.traction.mu_over_u(speed) * load * p.strip_weight[k]);
+        let fk = ut * (p.traction.mu_over_u_sq(ut.norm_squared()) * load * p.strip_weight[k]);
         force += fk;
         moment += d.cross(&fk);
         let sn = sk * cd + ck * sd;
@@ -214,7 +215,7 @@ pub fn pitted_force<T: Real>(
         m += tm;
     }
     (
-        ContactForce { force: f, moment: m, load: total, angle: g.angle, deflection: g.deflection },
+        ContactForce { force: f, moment: m, load: total, angle_tan: g.angle_tan, deflection: g.deflection },
         PitLoads { low_edge: loads[0], high_edge: loads[1], bottom: loads[2] },
     )
 }

@@ -49,8 +49,9 @@ impl<T: Real> Default for DefectProbe<T> {
 pub struct BallProbe<T> {
     pub inner_load: T,
     pub outer_load: T,
-    pub inner_angle: T,
-    pub outer_angle: T,
+    /// tan of the contact angles (take `.atan()` to report them).
+    pub inner_angle_tan: T,
+    pub outer_angle_tan: T,
     pub inner_deflection: T,
     pub outer_deflection: T,
     pub pocket_load: T,
@@ -64,8 +65,8 @@ impl<T: Real> Default for BallProbe<T> {
         Self {
             inner_load: z,
             outer_load: z,
-            inner_angle: z,
-            outer_angle: z,
+            inner_angle_tan: z,
+            outer_angle_tan: z,
             inner_deflection: z,
             outer_deflection: z,
             pocket_load: z,
@@ -254,8 +255,8 @@ impl<T: Real> Model<T> {
             probe: BallProbe {
                 inner_load: fi.load,
                 outer_load: fo.load,
-                inner_angle: fi.angle,
-                outer_angle: fo.angle,
+                inner_angle_tan: fi.angle_tan,
+                outer_angle_tan: fo.angle_tan,
                 inner_deflection: fi.deflection,
                 outer_deflection: fo.deflection,
                 pocket_load: fp.load,

@@ -90,6 +90,15 @@ impl<T: Real> Traction<T> {
         }
     }
 
+    /// μ(u)/u from u²: the simple curve's linear part needs no square root.
+    #[inline(always)]
+    pub fn mu_over_u_sq(&self, u2: T) -> T {
+        match *self {
+            Traction::Simple { mu_inf, u_m } if u2 < u_m * u_m => mu_inf / u_m,
+            _ => self.mu_over_u(u2.sqrt()),
+        }
+    }
+
     /// μ(u) itself.
     pub fn mu(&self, u: T) -> T {
         self.mu_over_u(u) * u

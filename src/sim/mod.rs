@@ -188,16 +188,16 @@ pub fn run(case: &Case, mut progress: Option<Progress>) -> Result<Output, SimErr
             series.ball_orbit_speed.push(k1[l.ball(0) + ball::THETA]);
             series.inner_load.push(b1.inner_load);
             series.outer_load.push(b1.outer_load);
-            series.inner_angle_deg.push(b1.inner_angle.to_degrees());
-            series.outer_angle_deg.push(b1.outer_angle.to_degrees());
+            series.inner_angle_deg.push(b1.inner_angle_tan.atan().to_degrees());
+            series.outer_angle_deg.push(b1.outer_angle_tan.atan().to_degrees());
             if let Some(d) = params.defects.first() {
                 let (j, load) = defect_zone(&params, d, &l, &y, &probe, t);
                 series.defect_zone_load.push(load);
                 series.defect_zone_orbit_speed.push(k1[l.ball(j) + ball::THETA]);
             }
             for bp in &probe.balls {
-                angle_sum[0] += bp.inner_angle;
-                angle_sum[1] += bp.outer_angle;
+                angle_sum[0] += bp.inner_angle_tan.atan();
+                angle_sum[1] += bp.outer_angle_tan.atan();
                 load_sum[0] += bp.inner_load;
                 load_sum[1] += bp.outer_load;
             }
