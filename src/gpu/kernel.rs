@@ -137,8 +137,12 @@ impl Engine for GpuEngine {
     }
     fn max_variants(&self) -> usize {
         let l = &self.ctx.limits;
-        let plan_bytes = 64 * size_of::<GpuBall>() as u64;
-        let by_buffer = l.max_storage_buffer_binding_size.min(l.max_buffer_size) / plan_bytes.max(1);
+        // The largest per-variant share of any one buffer, at its worst:
+        // 64 lanes of balls, or the impact list of the longest dispatch.
+        let worst = (64 * size_of::<GpuBall>() as u64)
+            .max((64 + 20_000 / 32) * size_of::<GpuImpact>() as u64)
+            .max(size_of::<GpuParams>() as u64);
+        let by_buffer = l.max_storage_buffer_binding_size.min(l.max_buffer_size) / worst;
         let by_dispatch = l.max_compute_workgroups_per_dimension as u64 * l.max_compute_workgroups_per_dimension as u64;
         by_buffer.min(by_dispatch).min(1 << 20) as usize
     }
