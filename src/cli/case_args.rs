@@ -21,3 +21,22 @@ impl CaseArgs {
         load_case(self.case.as_deref(), self.bearing.as_deref(), &self.set)
     }
 }
+
+/// A chunk progress bar (hidden with --quiet).
+pub fn chunk_bar(quiet: bool) -> indicatif::ProgressBar {
+    let bar = if quiet { indicatif::ProgressBar::hidden() } else { indicatif::ProgressBar::new(1) };
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{spinner} [{bar:40}] {pos}/{len} chunks {msg} eta {eta}")
+            .expect("template")
+            .progress_chars("=> "),
+    );
+    bar
+}
+
+/// `--out`, or the input file's name with `suffix`, next to it.
+pub fn default_out(out: &Option<std::path::PathBuf>, input: &std::path::Path, suffix: &str) -> std::path::PathBuf {
+    out.clone().unwrap_or_else(|| {
+        let stem = input.file_stem().map(|s| s.to_string_lossy().to_string()).unwrap_or_else(|| "run".into());
+        input.with_file_name(format!("{stem}{suffix}"))
+    })
+}

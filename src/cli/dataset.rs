@@ -1,7 +1,6 @@
 use std::path::PathBuf;
 
 use anyhow::Result;
-use indicatif::{ProgressBar, ProgressStyle};
 
 use crate::config::Backend;
 use crate::dataset;
@@ -40,13 +39,9 @@ pub struct Args {
 }
 
 pub fn run(a: Args) -> Result<()> {
-    let out = a.out.clone().unwrap_or_else(|| {
-        let stem = a.spec.file_stem().map(|s| s.to_string_lossy().to_string()).unwrap_or_else(|| "dataset".into());
-        a.spec.with_file_name(format!("{stem}_data"))
-    });
+    let out = super::default_out(&a.out, &a.spec, "_data");
     let shard = crate::study::shard_from(a.shard.as_deref()).map_err(anyhow::Error::msg)?;
-    let bar = if a.quiet { ProgressBar::hidden() } else { ProgressBar::new(1) };
-    bar.set_style(ProgressStyle::with_template("{spinner} [{bar:40}] {pos}/{len} chunks {msg} eta {eta}").expect("template").progress_chars("=> "));
+    let bar = super::chunk_bar(a.quiet);
     let o = dataset::run(&a.spec, &dataset::Options { out: out.clone(), backend: a.backend, shard, quiet: a.quiet }, &mut |done, total, rate| {
         bar.set_length(total as u64);
         bar.set_position(done as u64);

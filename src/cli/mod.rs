@@ -15,7 +15,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-pub use case_args::CaseArgs;
+pub use case_args::{chunk_bar, default_out, CaseArgs};
 
 #[derive(Parser, Debug)]
 #[command(

@@ -1,7 +1,6 @@
 use std::path::PathBuf;
 
 use anyhow::Result;
-use indicatif::{ProgressBar, ProgressStyle};
 
 use crate::config::Backend;
 use crate::study;
@@ -41,14 +40,10 @@ pub struct Args {
 }
 
 pub fn run(a: Args) -> Result<()> {
-    let out = a.out.clone().unwrap_or_else(|| {
-        let stem = a.study.file_stem().map(|s| s.to_string_lossy().to_string()).unwrap_or_else(|| "study".into());
-        a.study.with_file_name(format!("{stem}_results"))
-    });
+    let out = super::default_out(&a.out, &a.study, "_results");
     let shard = study::shard_from(a.shard.as_deref()).map_err(anyhow::Error::msg)?;
     let opts = study::Options { out: out.clone(), backend: a.backend, shard, chunk: a.chunk, quiet: a.quiet };
-    let bar = if a.quiet { ProgressBar::hidden() } else { ProgressBar::new(1) };
-    bar.set_style(ProgressStyle::with_template("{spinner} [{bar:40}] {pos}/{len} chunks {msg} eta {eta}").expect("template").progress_chars("=> "));
+    let bar = super::chunk_bar(a.quiet);
     let o = study::run(&a.study, &opts, &mut |done, total, what| {
         bar.set_length(total as u64);
         bar.set_position(done as u64);

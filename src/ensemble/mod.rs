@@ -31,6 +31,19 @@ pub struct Progress {
     pub simulated_per_wall: f64,
 }
 
+impl Progress {
+    /// `done` of `all` variants finished, each `sim_t` simulated seconds.
+    fn finished(done: usize, all: usize, steps: u32, sim_t: f64, start: std::time::Instant) -> Self {
+        Progress {
+            variants_done: done,
+            variants: all,
+            steps_done: steps as u64,
+            steps: steps as u64,
+            simulated_per_wall: done as f64 * sim_t / start.elapsed().as_secs_f64().max(1e-9),
+        }
+    }
+}
+
 /// Every simulation setting must be common to all variants (they advance in lockstep).
 pub fn common_plan(cases: &[Case]) -> Result<Plan, String> {
     let first = &cases.first().ok_or("an ensemble needs at least one variant")?.simulation;
@@ -80,14 +93,7 @@ pub fn run_ensemble(
                     .collect();
                 done(&rs);
                 results.extend(rs);
-                let el = start.elapsed().as_secs_f64().max(1e-9);
-                progress(&Progress {
-                    variants_done: results.len(),
-                    variants: cases.len(),
-                    steps_done: plan.total_steps as u64,
-                    steps: plan.total_steps as u64,
-                    simulated_per_wall: results.len() as f64 * sim_t / el,
-                });
+                progress(&Progress::finished(results.len(), cases.len(), plan.total_steps, sim_t, start));
             }
             return Ok(results);
         }
@@ -155,14 +161,7 @@ pub fn run_ensemble(
         }
         Ok(())
     })?;
-    let el = start.elapsed().as_secs_f64().max(1e-9);
-    progress(&Progress {
-        variants_done: results.len(),
-        variants: cases.len(),
-        steps_done: plan.total_steps as u64,
-        steps: plan.total_steps as u64,
-        simulated_per_wall: results.len() as f64 * sim_t / el,
-    });
+    progress(&Progress::finished(results.len(), cases.len(), plan.total_steps, sim_t, start));
     Ok(results)
 }
 
