@@ -54,7 +54,8 @@ pub struct Args {
 fn defaults(a: &mut Args) {
     if a.case.case.is_none() && a.vary.is_empty() {
         a.vary.push("operating.shaft_rpm=6000:15000".into());
-        for s in ["defect.race=outer", "defect.angle_deg=100", "simulation.settle_s=0.03", "simulation.duration_s=0.05"] {
+        // A record of 0.1 s holds four cage periods at 6000 r/min: enough for the envelope analysis.
+        for s in ["defect.race=outer", "defect.angle_deg=100", "simulation.settle_s=0.03", "simulation.duration_s=0.1"] {
             if !a.case.set.iter().any(|x| x.starts_with(s.split('=').next().unwrap())) {
                 a.case.set.push(s.into());
             }
@@ -141,7 +142,7 @@ pub fn run(mut a: Args) -> Result<()> {
         "#", keys.join(", "), "orbit", "BPFO dyn", "BPFO env", "BPFI dyn", "ΔBPFO%", "skid%"
     );
     for r in &results {
-        let p: Vec<String> = params[r.index].iter().map(|(_, v)| v.to_string()).collect();
+        let p: Vec<String> = params[r.index].iter().map(|(_, v)| short(v)).collect();
         match (&r.summary, &r.diverged) {
             (Some(s), _) => println!(
                 "{:>4}  {:>24}  {:>9.3} {:>10.3} {:>10} {:>10.3} {:>+8.3} {:>+8.3}  {}",
@@ -160,4 +161,16 @@ pub fn run(mut a: Args) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// A parameter value for the table: floats to six significant digits.
+fn short(v: &toml::Value) -> String {
+    match v {
+        toml::Value::Float(f) => {
+            let s = format!("{:.*}", (5 - f.abs().max(1e-300).log10().floor() as i64).clamp(0, 12) as usize, f);
+            if s.contains('.') { s.trim_end_matches('0').trim_end_matches('.').to_string() } else { s }
+        }
+        toml::Value::String(s) => s.clone(),
+        other => other.to_string(),
+    }
 }
