@@ -165,18 +165,21 @@ pub fn run_ensemble(
     Ok(results)
 }
 
-/// Envelope BPFs of a chunk's read-back signals (defective variants), in parallel.
+/// Envelope BPFs of a chunk's read-back signals (defective variants), as
+/// one batch through one analyzer.
 fn analyse(mut rs: Vec<VariantResult>, cases: &[Case], first: usize) -> Vec<VariantResult> {
-    rs.par_iter_mut().for_each(|r| {
-        let case = &cases[r.index - first];
-        if let Some(s) = r.summary.as_mut() {
-            if case.active_defects().next().is_some() {
-                let y: Vec<f64> = r.signal_y.iter().map(|&v| v as f64).collect();
-                let z: Vec<f64> = r.signal_z.iter().map(|&v| v as f64).collect();
-                s.envelope = crate::sim::analysis::envelope(case, &y, &z);
-            }
+    let pick: Vec<usize> = (0..rs.len()).filter(|&i| rs[i].summary.is_some() && cases[rs[i].index - first].active_defects().next().is_some()).collect();
+    let sig: Vec<(Vec<f64>, Vec<f64>)> = pick
+        .par_iter()
+        .map(|&i| (rs[i].signal_y.iter().map(|&v| v as f64).collect(), rs[i].signal_z.iter().map(|&v| v as f64).collect()))
+        .collect();
+    let refs: Vec<(&[f64], &[f64])> = sig.iter().map(|(y, z)| (y.as_slice(), z.as_slice())).collect();
+    let cs: Vec<&Case> = pick.iter().map(|&i| &cases[rs[i].index - first]).collect();
+    for (i, e) in pick.iter().zip(crate::sim::analysis::envelope_batch(&cs, &refs)) {
+        if let Some(s) = rs[*i].summary.as_mut() {
+            s.envelope = e;
         }
-    });
+    }
     rs
 }
 

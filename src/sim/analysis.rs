@@ -26,16 +26,8 @@ pub struct EnvelopeSummary {
     pub envelope_error: Option<String>,
 }
 
-/// Analyses the stronger housing axis of a run of `case`.
-pub fn envelope(case: &Case, y: &[f64], z: &[f64]) -> EnvelopeSummary {
-    let rms = |s: &[f64]| s.iter().map(|v| v * v).sum::<f64>();
-    let (x, channel) = if rms(z) > rms(y) { (z, "z") } else { (y, "y") };
-    let g = match Geometry::from_config(&case.bearing) {
-        Ok(g) => g,
-        Err(e) => return EnvelopeSummary { envelope_error: Some(e.to_string()), ..Default::default() },
-    };
-    let faults = FaultFrequencies::from_geometry(&g, case.shaft_hz());
-    match analyze_signal(x, case.simulation.output_rate_hz, &faults, EnvelopeConfig::default()) {
+fn summary(r: Result<crate::signal::envelope::Report, crate::signal::envelope::EnvelopeError>, faults: &FaultFrequencies, channel: &str) -> EnvelopeSummary {
+    match r {
         Ok(r) => {
             let rel = |f: Option<f64>, k: f64| f.map(|f| (f - k) / k * 100.0);
             EnvelopeSummary {
@@ -52,4 +44,44 @@ pub fn envelope(case: &Case, y: &[f64], z: &[f64]) -> EnvelopeSummary {
         }
         Err(e) => EnvelopeSummary { envelope_error: Some(e.to_string()), ..Default::default() },
     }
+}
+
+fn stronger<'a>(y: &'a [f64], z: &'a [f64]) -> (&'a [f64], &'static str) {
+    let power = |s: &[f64]| s.iter().map(|v| v * v).sum::<f64>();
+    if power(z) > power(y) {
+        (z, "z")
+    } else {
+        (y, "y")
+    }
+}
+
+/// A batch of runs with records of one length and rate: one analyzer (its
+/// FFT plans made once) for all, signals in parallel.
+pub fn envelope_batch(cases: &[&Case], signals: &[(&[f64], &[f64])]) -> Vec<EnvelopeSummary> {
+    let Some(first) = cases.first() else { return Vec::new() };
+    let len = signals[0].0.len();
+    let picked: Vec<(&[f64], &'static str)> = signals.iter().map(|(y, z)| stronger(y, z)).collect();
+    let faults: Result<Vec<FaultFrequencies>, String> = cases
+        .iter()
+        .map(|c| Geometry::from_config(&c.bearing).map(|g| FaultFrequencies::from_geometry(&g, c.shaft_hz())).map_err(|e| e.to_string()))
+        .collect();
+    let analyzer = crate::signal::envelope::Analyzer::new(len, first.simulation.output_rate_hz, EnvelopeConfig::default());
+    match (faults, analyzer) {
+        (Ok(f), Ok(a)) if signals.iter().all(|(y, _)| y.len() == len) => {
+            let rows: Vec<&[f64]> = picked.iter().map(|p| p.0).collect();
+            a.analyze_batch(&rows, &f).into_iter().zip(&f).zip(&picked).map(|((r, f), p)| summary(r, f, p.1)).collect()
+        }
+        _ => cases.iter().zip(signals).map(|(c, (y, z))| envelope(c, y, z)).collect(),
+    }
+}
+
+/// Analyses the stronger housing axis of a run of `case`.
+pub fn envelope(case: &Case, y: &[f64], z: &[f64]) -> EnvelopeSummary {
+    let (x, channel) = stronger(y, z);
+    let g = match Geometry::from_config(&case.bearing) {
+        Ok(g) => g,
+        Err(e) => return EnvelopeSummary { envelope_error: Some(e.to_string()), ..Default::default() },
+    };
+    let faults = FaultFrequencies::from_geometry(&g, case.shaft_hz());
+    summary(analyze_signal(x, case.simulation.output_rate_hz, &faults, EnvelopeConfig::default()), &faults, channel)
 }
