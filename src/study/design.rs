@@ -108,6 +108,8 @@ pub struct Design {
     overrides: Vec<(Vec<String>, toml::Value)>,
     /// Sweep keys and the grid of their values (row-major: the last axis fastest).
     pub sweep_keys: Vec<String>,
+    /// Per sweep axis, the further keys it sets to the same value.
+    sweep_also: Vec<Vec<String>>,
     pub points: Vec<Vec<toml::Value>>,
     pub randoms: Vec<(String, Dist, bool)>,
     pub samples: usize,
@@ -165,9 +167,11 @@ impl Design {
         }
         let mut points: Vec<Vec<toml::Value>> = vec![Vec::new()];
         let mut sweep_keys = Vec::new();
+        let mut sweep_also = Vec::new();
         for s in &spec.sweep {
             let vals = sweep_values(s)?;
             sweep_keys.push(s.key.clone());
+            sweep_also.push(s.also.clone());
             points = points.into_iter().flat_map(|p| vals.iter().map(move |v| {
                 let mut q = p.clone();
                 q.push(v.clone());
@@ -185,7 +189,7 @@ impl Design {
         if !randoms.is_empty() && spec.study.samples == Some(0) {
             return Err(StudyError::Invalid("[study] samples must be ≥ 1".into()));
         }
-        let d = Design { spec, user, preset, overrides, sweep_keys, points, randoms, samples };
+        let d = Design { spec, user, preset, overrides, sweep_keys, sweep_also, points, randoms, samples };
         // Fail early, naming the variant, on keys or values that do not fit.
         for i in [0, d.variants() - 1] {
             d.variant(i)?;
@@ -207,8 +211,11 @@ impl Design {
         let p = &self.points[self.point_of(i)];
         let mut o = self.overrides.clone();
         let mut values = Vec::new();
-        for (k, v) in self.sweep_keys.iter().zip(p) {
+        for ((k, also), v) in self.sweep_keys.iter().zip(&self.sweep_also).zip(p) {
             o.push((k.split('.').map(str::to_string).collect(), v.clone()));
+            for a in also {
+                o.push((a.split('.').map(str::to_string).collect(), v.clone()));
+            }
             values.push((k.clone(), v.clone()));
         }
         let mut rng = ChaCha8Rng::seed_from_u64(self.spec.study.seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ (i as u64));

@@ -59,6 +59,10 @@ pub struct StudySection {
 #[serde(deny_unknown_fields)]
 pub struct Sweep {
     pub key: String,
+    /// Further keys that take the same value at every point (e.g. both
+    /// groove curvature factors swept together).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub also: Vec<String>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub values: Option<Vec<toml::Value>>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
