@@ -115,3 +115,25 @@ fn bad_study_files_get_clear_errors() {
     check("[study]\npreset = \"niu2015\"\n[[sweep]]\nkey = \"bearing.ball_diameter_m\"\nvalues = [0.0127, 0.02]\n", &["variant 1", "bearing.ball"]);
     check("[study]\nbase = \"missing.toml\"\n", &["missing.toml"]);
 }
+
+#[test]
+fn a_sweep_can_set_several_keys_together_and_draws_depend_on_the_index_alone() {
+    let tmp = tempfile::tempdir().unwrap();
+    let p = tmp.path().join("s.toml");
+    std::fs::write(
+        &p,
+        "[study]\npreset = \"niu2015\"\nsamples = 3\nseed = 5\n[[sweep]]\nkey = \"bearing.outer_groove_curvature\"\nalso = [\"bearing.inner_groove_curvature\"]\nvalues = [0.51, 0.55]\n\
+         [[random]]\nkey = \"traction.mu_inf\"\ndistribution = \"lognormal\"\nmedian = 0.05\nsigma = 0.2\n",
+    )
+    .unwrap();
+    let (spec, _) = ballpass::study::StudySpec::load(&p).unwrap();
+    let d = ballpass::study::Design::new(spec.clone(), &p).unwrap();
+    assert_eq!(d.variants(), 6);
+    let (c, _) = d.variant(4).unwrap();
+    assert_eq!(c.bearing.inner_groove_curvature, 0.55);
+    assert_eq!(c.bearing.outer_groove_curvature, 0.55);
+    // The same variant index gives the same draw in another design of the study.
+    let again = ballpass::study::Design::new(spec, &p).unwrap();
+    assert_eq!(d.variant(4).unwrap().0.traction.mu_inf, again.variant(4).unwrap().0.traction.mu_inf);
+    assert_ne!(d.variant(4).unwrap().0.traction.mu_inf, d.variant(5).unwrap().0.traction.mu_inf);
+}
