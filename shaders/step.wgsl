@@ -54,6 +54,9 @@ fn check_ball(y: array<f32, 13>) -> u32 {
             lim = 0.5 * d;
         } else if k == 2u {
             lim = 4.0;
+        } else if k == 3u || k == 4u {
+            // Impacts throw balls at metres per second: only absurd speeds count.
+            lim = 1.0e3;
         } else if k == 5u {
             lim = 4.0 * omega;
         } else if k >= 6u && k <= 8u {

@@ -168,3 +168,21 @@ fn a_diverging_variant_is_dropped_without_disturbing_the_others() {
     assert_eq!(mixed[0].signal_y, clean[0].signal_y);
     assert_eq!(mixed[2].signal_y, clean[1].signal_y);
 }
+
+#[test]
+fn impacts_of_a_wide_ball_spall_are_not_mistaken_for_divergence() {
+    // Found in a data set: a 1.74 mm ball spall throws its ball at 2 m/s radially.
+    let c = case(&[
+        "simulation.settle_s=0.02",
+        "simulation.duration_s=0.002",
+        "operating.shaft_rpm=4989.7",
+        "operating.axial_load_n=1368.6",
+        "defect.race=ball",
+        "defect.width_m=0.001739",
+        "defect.ball=6",
+        "defect.angle_deg=216.937",
+    ]);
+    let mut sel = ensemble::select(ballpass::config::Backend::CpuF32).unwrap();
+    let r = ensemble::run_ensemble(std::slice::from_ref(&c), &mut sel, None, &mut |_| {}, &mut |_| {}).unwrap();
+    assert!(r[0].diverged.is_none(), "{:?}", r[0].diverged);
+}

@@ -80,6 +80,9 @@ fn check(p: &GpuParams, balls: &[GpuBall], b: &GpuBodies) -> Option<u32> {
                 ball::THETA => 4.0,
                 ball::THETA_DOT => 4.0 * omega,
                 ball::WX | ball::WT | ball::WR => 100.0 * omega,
+                // Impacts throw balls at metres per second: only absurd speeds count.
+                ball::VX | ball::VR => 1.0e3,
+                // The attitude quaternion stays near unit length.
                 _ => 2.0,
             };
             if !(v.abs() <= lim) {
