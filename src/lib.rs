@@ -17,10 +17,12 @@
 //! - [`signal`]: envelope analysis of vibration signals;
 //! - [`study`], [`dataset`]: parameter studies and labelled data sets;
 //! - [`io`]: .npy, tables, plots and other files;
-//! - [`cli`]: the `ballpass` command.
+//! - [`cli`]: the `ballpass` command;
+//! - [`interrupt`]: stopping a run from outside (Ctrl-C in Python);
+//! - `python` (feature `python`): the `ballpass` Python package's native module.
 //!
-//! Each module uses only those listed before it (`io` and `signal` aside,
-//! which use neither), so the crate's modules form no loop.
+//! Each module uses only those listed before it (`io`, `signal` and
+//! `interrupt` aside, which use none of the others), so the crate's modules form no loop.
 
 // Comparisons are written `!(x > 0.0)` on purpose: they reject NaN.
 // Index loops over state components mirror the WGSL kernels line by line.
@@ -34,6 +36,7 @@ pub mod dataset;
 pub mod ensemble;
 pub mod gpu;
 pub mod integrate;
+pub mod interrupt;
 pub mod io;
 pub mod kernel;
 pub mod model;
@@ -41,3 +44,6 @@ pub mod quasistatic;
 pub mod signal;
 pub mod sim;
 pub mod study;
+
+#[cfg(feature = "python")]
+mod python;

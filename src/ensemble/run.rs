@@ -113,6 +113,7 @@ pub fn run_chunk(
     };
     let total = plan.total_steps;
     for seg in &segments {
+        crate::interrupt::check();
         let snap = seg.end == plan.settle_steps || seg.end == plan.end_window || seg.end == plan.total_steps;
         engine.submit(seg.clone(), snap)?;
         if spalls && seg.end == plan.settle_steps && plan.settle_steps > 0 {

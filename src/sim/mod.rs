@@ -247,8 +247,9 @@ pub fn run(case: &Case, mut progress: Option<Progress>) -> Result<Output, SimErr
             }
             angle_count += probe.balls.len() as u64;
         }
-        if let Some(p) = progress.as_deref_mut() {
-            if step % 4096 == 0 || step + 1 == total_steps {
+        if step % 4096 == 0 || step + 1 == total_steps {
+            crate::interrupt::check();
+            if let Some(p) = progress.as_deref_mut() {
                 p(step + 1, total_steps);
             }
         }
