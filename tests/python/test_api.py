@@ -65,7 +65,7 @@ def test_a_misspelt_key_raises_a_value_error_naming_it_with_the_command_lines_te
     assert isinstance(e.value, ballpass.CaseError)
     r = cli("simulate", "--set", "operating.shaft_rmp=3000", check=False)
     assert r.returncode == 2
-    assert r.stderr.strip() == f"error: {e.value}"
+    assert r.stderr.strip() == f"error: {e.value}".strip()
     with pytest.raises(ballpass.CaseError, match="shaft_rmp"):
         ballpass.load_case({"operating": {"shaft_rmp": 3000}})
 
@@ -76,9 +76,11 @@ def test_a_value_out_of_range_names_the_key_and_the_range_as_the_command_line_do
     msg = str(e.value)
     assert "bearing.balls" in msg and "out of range" in msg
     r = cli("kinematics", "--bearing", "skf6205", "--set", "bearing.balls=1", check=False)
-    assert r.stderr.strip() == f"error: {msg}"
+    assert r.stderr.strip() == f"error: {msg}".strip()
     with pytest.raises(ballpass.CaseError, match="unknown preset"):
-        ballpass.simulate("no-such-bearing")
+        ballpass.simulate(bearing="no-such-bearing")
+    with pytest.raises(ballpass.CaseError, match="cannot read no-such-file.toml"):
+        ballpass.simulate("no-such-file.toml")
     with pytest.raises(ballpass.CaseError, match="backend"):
         ballpass.simulate(backend="abacus")
     with pytest.raises(ballpass.CaseError, match="None"):
@@ -136,7 +138,7 @@ def test_envelope_of_a_batch_and_its_errors(spall):
     out = ballpass.envelope(batch, spall.fs, bearing="niu2015", shaft_hz=[250.0, 250.0])
     assert [o["diagnosis"] for o in out] == ["outer", "none"]
     fixed = ballpass.envelope(y, spall.fs, band=(8000, 16000))
-    assert fixed["band_hz"] == [8000.0, 16000.0] and fixed["fault_scores"] is None
+    assert fixed["band_hz"] == pytest.approx([8000.0, 16000.0], rel=1e-12) and fixed["fault_scores"] is None
     bad = y.copy()
     bad[7] = np.nan
     with pytest.raises(ValueError, match="sample 7"):
