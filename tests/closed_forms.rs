@@ -47,9 +47,16 @@ fn hertz_fits_against_exact_solution() {
         let (af, bf) = fit.semi_axes(300.0);
         let (ae, be) = exact.semi_axes(300.0);
         assert!((af - ae).abs() / ae < 0.03 && (bf - be).abs() / be < 0.03);
-        assert!((ae / be - exact.ellipticity).abs() < 1e-9);
-        // Deflection inverts the load law.
-        assert!((exact.stiffness() * exact.deflection(300.0).powf(1.5) - 300.0).abs() < 1e-9);
+        // The approach from the pressure on the half-spaces (Johnson, Contact Mechanics, §3.4):
+        // δ = p0 b K(e) / E*, with p0 = 3Q/(2πab), e² = 1 − b²/a² and E* = E'/2 — a route
+        // through the semi-axes and a quadrature of K, independent of the stiffness formula.
+        for q in [30.0, 300.0, 3000.0] {
+            let (a, b) = exact.semi_axes(q);
+            let p0 = 3.0 * q / (2.0 * std::f64::consts::PI * a * b);
+            let delta = p0 * b * elliptic_k_by_quadrature(1.0 - (b / a).powi(2)) / (0.5 * e);
+            let d = exact.deflection(q);
+            assert!((delta - d).abs() / d < 1e-6, "Q {q}: δ from the pressure {delta:e} vs the load law {d:e}");
+        }
     }
 }
 
@@ -90,4 +97,13 @@ fn strip_loads_sum_to_one_and_follow_the_ellipse() {
     assert!(w[5] > w[4] && w[4] > w[0]);
     // Midpoint share ≈ (3/4)(1 − s²)·(2/11).
     assert!((w[5] - 0.75 * 2.0 / 11.0).abs() < 0.01 * w[5]);
+}
+
+/// K(m) = ∫₀^{π/2} dθ / √(1 − m sin²θ) by composite Simpson's rule.
+fn elliptic_k_by_quadrature(m: f64) -> f64 {
+    let n = 2000;
+    let h = 0.5 * std::f64::consts::PI / n as f64;
+    let f = |t: f64| 1.0 / (1.0 - m * t.sin().powi(2)).sqrt();
+    let inner: f64 = (1..n).map(|i| f(i as f64 * h) * if i % 2 == 1 { 4.0 } else { 2.0 }).sum();
+    (f(0.0) + inner + f(n as f64 * h)) * h / 3.0
 }

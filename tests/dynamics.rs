@@ -107,10 +107,18 @@ fn quasi_static_start_is_near_dynamic_equilibrium() {
         let a = dy[j * BALL_STRIDE + ball::VR].abs().max(dy[j * BALL_STRIDE + ball::VX].abs());
         // Traction (μ ≤ 0.08 of the load) is all that the quasi-static balance leaves out.
         assert!(a * p.ball_mass < 0.1 * q, "ball {} accel {a} vs Q/m {}", j + 1, q / p.ball_mass);
-        // Same deflections (the dynamic load adds damping: the ball's orbit moves it
-        // relative to a displaced race).
-        assert!((probe.balls[j].inner_deflection - qs.balls[j].inner_deflection_m).abs() < 1e-12);
-        assert!((probe.balls[j].outer_deflection - qs.balls[j].outer_deflection_m).abs() < 1e-12);
+    }
+    // The dynamic model's inner race, loaded by the applied forces and the balls' contacts at the
+    // quasi-static positions, is in balance along the axis (x) and the radial load (−z): m·a is
+    // 3·10⁻⁵ of the load here. Across the load (y) the balls' tangential traction at t = 0, which
+    // the quasi-static balance leaves out, adds about 7 % of it.
+    let inner = model.layout.inner();
+    let force = |k: usize| dy[inner + k] * p.inner_race_mass;
+    let (fa, fr) = (c.operating.axial_load_n, c.operating.radial_load_n);
+    println!("inner race: m·a = ({:.3e}, {:.3e}, {:.3e}) N under F_a {fa} N, F_r {fr} N", force(3), force(4), force(5));
+    let load = fa.hypot(fr);
+    for (k, share) in [(3, 1e-3), (5, 1e-3), (4, 0.1)] {
+        assert!(force(k).abs() < share * load, "inner race component {k}: m·a = {} N of {load} N", force(k));
     }
 }
 

@@ -42,8 +42,10 @@ pub fn run(a: Args) -> Result<()> {
         cost::transcendentals_per_ball_step()
     );
     let mut report = json!({"backend": sel.backend, "adapter": sel.adapter, "flops_per_ball_step": cost::flops_per_ball_step(11)});
+    let mut failed = Vec::new();
     if a.check {
         let c = check(&mut sel)?;
+        failed = failed_cases(&c);
         report["check"] = c;
     }
     let mut rows = Vec::new();
@@ -78,7 +80,15 @@ pub fn run(a: Args) -> Result<()> {
     if a.json {
         println!("{}", serde_json::to_string_pretty(&report)?);
     }
+    if !failed.is_empty() {
+        anyhow::bail!("bench --check: the kernels differ from the f64 reference by more than 2e-4 (relative) on: {}", failed.join(", "));
+    }
     Ok(())
+}
+
+/// The cases of a check whose verdict is not `ok`.
+fn failed_cases(check: &serde_json::Value) -> Vec<String> {
+    check.as_array().into_iter().flatten().filter(|row| row["ok"] != json!(true)).map(|row| row["case"].as_str().unwrap_or("?").to_string()).collect()
 }
 
 /// Healthy, outer, inner and ball-spall cases on the selected kernels
@@ -115,4 +125,16 @@ fn check(sel: &mut ensemble::Selection) -> Result<serde_json::Value> {
         out.push(json!({"case": name, "largest_relative_difference": worst, "ok": worst < 2e-4}));
     }
     Ok(json!(out))
+}
+
+#[cfg(test)]
+mod tests {
+    use serde_json::json;
+
+    #[test]
+    fn a_failed_case_is_named() {
+        let c = json!([{"case": "healthy", "ok": true}, {"case": "inner", "ok": false}, {"case": "ball", "ok": true}]);
+        assert_eq!(super::failed_cases(&c), vec!["inner".to_string()]);
+        assert!(super::failed_cases(&json!([{"case": "outer", "ok": true}])).is_empty());
+    }
 }
