@@ -74,6 +74,55 @@ fn wgsl_f32_agrees_with_cpu_f64() {
     assert_agree(&cases);
 }
 
+/// Every model branch the other tests leave out, in one ensemble: the kernel against the f64
+/// reference in orbit speed and dynamic BPFs, cage speed and contact angles. A longer
+/// validation (minutes on lavapipe): `cargo test --release --test gpu -- --ignored --nocapture`.
+#[test]
+#[ignore]
+fn every_branch_agrees_with_cpu_f64() {
+    let branches: Vec<(&str, Vec<&'static str>)> = vec![
+        ("Gupta traction", vec!["traction.model=gupta"]),
+        ("smooth traction", vec!["traction.model=smooth"]),
+        ("inner-land guidance", vec!["cage.guidance=inner"]),
+        ("point-mass inner spall", vec!["defect.race=inner", "defect.angle_deg=100", "defect.ball_model=point"]),
+        ("radial load, outer spall", vec!["operating.radial_load_n=1000", "defect.race=outer", "defect.angle_deg=100"]),
+    ];
+    // A 60 ms record: over 20 ms the unloaded balls' fluctuating slip under a radial load
+    // moves the window's mean orbit speed by up to 6·10⁻⁵ between f32 and f64; over 80 ms by 1·10⁻⁵.
+    let window = ["simulation.settle_s=0.01", "simulation.duration_s=0.06"];
+    let mut cases: Vec<Case> = branches.iter().map(|(_, b)| case(&[&window[..], &b[..]].concat())).collect();
+    let dir = tempfile::tempdir().unwrap();
+    let two = dir.path().join("two-defects.toml");
+    std::fs::write(
+        &two,
+        "[[defect]]\nrace = \"outer\"\nwidth_m = 1e-3\ndepth_m = 1e-4\nangle_deg = 100\n\
+         [[defect]]\nrace = \"inner\"\nwidth_m = 0.5e-3\ndepth_m = 1e-4\nangle_deg = 40\n",
+    )
+    .unwrap();
+    let sets: Vec<String> = window.iter().map(|s| s.to_string()).collect();
+    cases.push(load_case(Some(two.to_str().unwrap()), None, &sets).unwrap());
+    let branches: Vec<&str> = branches.iter().map(|(n, _)| *n).chain(["two defects"]).collect();
+    // The f64 references on the other cores while the kernels run.
+    let (gpu, reference) = rayon::join(|| run_gpu(&cases, None, None), || {
+        use rayon::prelude::*;
+        cases.par_iter().map(|c| ballpass::sim::run(c, None).unwrap().summary).collect::<Vec<_>>()
+    });
+    let rel = |a: f64, b: f64| (a - b).abs() / b.abs();
+    let mut worst = Vec::new();
+    for ((name, f), g) in branches.iter().zip(&reference).zip(&gpu) {
+        let g = g.summary.as_ref().unwrap_or_else(|| panic!("{name}: {:?}", g.diverged));
+        let tight = [rel(g.ball_orbit_speed_rad_s, f.ball_orbit_speed_rad_s), rel(g.bpfo_hz_dynamic, f.bpfo_hz_dynamic), rel(g.bpfi_hz_dynamic, f.bpfi_hz_dynamic)];
+        let loose = [rel(g.cage_speed_rad_s, f.cage_speed_rad_s), rel(g.contact_angle_inner_deg, f.contact_angle_inner_deg), rel(g.contact_angle_outer_deg, f.contact_angle_outer_deg)];
+        let (t, l) = (tight.iter().cloned().fold(0.0, f64::max), loose.iter().cloned().fold(0.0, f64::max));
+        println!("{name:>26}: orbit/BPFs within {t:.2e}, cage/angles within {l:.2e}");
+        worst.push((name, t, l));
+    }
+    for (name, t, l) in worst {
+        assert!(t < 5e-5, "{name}: orbit speed or dynamic BPF {t:e} relative from the f64 reference");
+        assert!(l < 1e-3, "{name}: cage speed or contact angle {l:e} relative from the f64 reference");
+    }
+}
+
 /// A 3.5 mm × 0.1 mm outer spall, F_a = 1000 N: the ball drops into the
 /// pit, hangs free of both races and strikes the far lip at kN.
 const WIDE: [&str; 4] = ["defect.race=outer", "defect.angle_deg=90", "defect.width_m=3.5e-3", "operating.axial_load_n=1000"];
@@ -128,8 +177,8 @@ fn trajectories_agree_through_a_wide_spall_crossing() {
     assert!(speed < 2e-5 && spin < 2e-5, "speeds {speed:e}, spins {spin:e}");
 }
 
-/// Orbit and cage speeds, dynamic BPFs and contact angles within 2·10⁻⁴,
-/// envelope BPFs within a tenth of a bin, impact rates within 2·10⁻³.
+/// Orbit speeds and dynamic BPFs within 5·10⁻⁵, cage speeds and contact angles
+/// within 2·10⁻⁴, envelope BPFs within a tenth of a bin, impact rates within 2·10⁻³.
 fn assert_agree(cases: &[Case]) {
     let gpu = run_gpu(cases, None, None);
     for (c, g) in cases.iter().zip(&gpu) {
@@ -137,16 +186,16 @@ fn assert_agree(cases: &[Case]) {
         let g = g.summary.as_ref().unwrap_or_else(|| panic!("{:?}", g.diverged));
         let rel = |a: f64, b: f64| (a - b).abs() / b.abs();
         let d = [
-            ("orbit", rel(g.ball_orbit_speed_rad_s, f.ball_orbit_speed_rad_s)),
-            ("cage", rel(g.cage_speed_rad_s, f.cage_speed_rad_s)),
-            ("BPFO", rel(g.bpfo_hz_dynamic, f.bpfo_hz_dynamic)),
-            ("BPFI", rel(g.bpfi_hz_dynamic, f.bpfi_hz_dynamic)),
-            ("alpha_i", rel(g.contact_angle_inner_deg, f.contact_angle_inner_deg)),
-            ("alpha_o", rel(g.contact_angle_outer_deg, f.contact_angle_outer_deg)),
+            ("orbit", rel(g.ball_orbit_speed_rad_s, f.ball_orbit_speed_rad_s), 5e-5),
+            ("cage", rel(g.cage_speed_rad_s, f.cage_speed_rad_s), 2e-4),
+            ("BPFO", rel(g.bpfo_hz_dynamic, f.bpfo_hz_dynamic), 5e-5),
+            ("BPFI", rel(g.bpfi_hz_dynamic, f.bpfi_hz_dynamic), 5e-5),
+            ("alpha_i", rel(g.contact_angle_inner_deg, f.contact_angle_inner_deg), 2e-4),
+            ("alpha_o", rel(g.contact_angle_outer_deg, f.contact_angle_outer_deg), 2e-4),
         ];
-        println!("{:?} defect: {}", c.defect.first().map(|d| d.race), d.iter().map(|(k, v)| format!("{k} {v:.2e}")).collect::<Vec<_>>().join(", "));
-        for (k, v) in d {
-            assert!(v < 2e-4, "{k}: relative difference {v:e}");
+        println!("{:?} defect: {}", c.defect.first().map(|d| d.race), d.iter().map(|(k, v, _)| format!("{k} {v:.2e}")).collect::<Vec<_>>().join(", "));
+        for (k, v, bound) in d {
+            assert!(v < bound, "{k}: relative difference {v:e} (bound {bound:e})");
         }
         // Envelope BPFs within a tenth of a bin (fs/N = 25 Hz here).
         let bin = c.simulation.output_rate_hz / (c.simulation.duration_s * c.simulation.output_rate_hz).floor();

@@ -39,7 +39,8 @@ pub fn run(a: Args) -> Result<()> {
     t.check("3000 r/min, 2000 N: skidding [%]", slow.skidding_percent, "< 1", slow.skidding_percent.abs() < 1.0);
     let spall = ["simulation.settle_s=0.1", "simulation.duration_s=0.5", "defect.race=outer", "defect.width_m=1e-3", "defect.depth_m=1e-4", "defect.angle_deg=100"];
     let outer = sim::run(&case(&spall)?, None)?;
-    let point = sim::run(&case(&[&spall[..], &["defect.ball_model=point"]].concat())?, None)?;
+    // Its first crossing is all the point mass needs.
+    let point = sim::run(&case(&[&spall[..], &["defect.ball_model=point", "simulation.duration_s=0.02"]].concat())?, None)?;
     let s = &outer.summary;
     t.check("outer spall: BPFO from orbit speeds [Hz]", s.bpfo_hz_dynamic, "near 1531–1534, not 1475.04", (1525.0..1540.0).contains(&s.bpfo_hz_dynamic));
     let env = s.envelope.bpfo_hz_envelope.unwrap_or(f64::NAN);
@@ -49,9 +50,7 @@ pub fn run(a: Args) -> Result<()> {
         // Skidding scatters the spacing of impacts; the literature quotes 1–2 % for real rigs, where load
         // and speed fluctuations add to it, so the model's spread must be present and below that.
         t.check("outer spall: impact spacing std [% of mean]", st.spacing_std_percent, "> 0 and < 2 (literature 1–2 %)", st.spacing_std_percent > 0.0 && st.spacing_std_percent < 2.0);
-        let point_force = point.summary.impacts.first().map(|p| p.mean_peak_force_n).unwrap_or(f64::NAN);
-        t.check("outer spall: mean impact force, finite-size ball [N]", st.mean_peak_force_n, "< the point mass's", st.mean_peak_force_n < point_force);
-        t.info("outer spall: mean impact force, point mass [N]", point_force, "");
+        t.info("outer spall: mean impact force [N]", st.mean_peak_force_n, "(finite-size ball)");
     } else {
         t.check("outer spall: impacts found", 0.0, "≥ 1", false);
     }
@@ -60,6 +59,9 @@ pub fn run(a: Args) -> Result<()> {
         t.check("crossing: hanging time [µs]", c.hanging_s * 1e6, "> 0 (no race contact)", c.hanging_s > 0.0);
         t.check("crossing: position at impact (−1 entry, +1 exit)", c.progress_at_impact.unwrap_or(f64::NAN), "< 1 (centre short of edge)", c.progress_at_impact.is_some_and(|p| p < 1.0));
         t.check("crossing: peak impact force [N]", c.peak_force_n, "> load before", c.peak_force_n > c.load_before_n);
+        // A point mass has no edge contacts to count as impacts: its crossings' peak forces compare.
+        let point_peak = point.summary.crossing.as_ref().map(|p| p.peak_force_n).unwrap_or(f64::NAN);
+        t.check("crossing: peak force, point mass [N]", point_peak, "> the finite-size ball's", point_peak > c.peak_force_n);
     } else {
         t.check("outer spall: a crossing recorded", 0.0, "present", false);
     }
