@@ -9,12 +9,16 @@
 //! - [`quasistatic`]: the Jones–Harris equilibrium that starts a run;
 //! - [`integrate`]: fixed-step RK4 and adaptive RKF45;
 //! - [`sim`]: running one case on the f64 reference and deriving BPFs from it;
+//! - [`design`]: variants of a base case (sweep axes, random draws, the
+//!   integer rule), shared by ensembles and studies;
 //! - [`kernel`]: the contract of the f32 engines (buffer layout shared with
 //!   the shaders, variant state, schedule, the `Engine` trait);
 //! - [`gpu`]: the WGSL engine (device, shader composition, host side);
 //! - [`cpu`]: the shaders' f32 twins on the CPU, and their engine;
 //! - [`ensemble`]: many variants driven through an engine in lockstep;
 //! - [`signal`]: envelope analysis of vibration signals;
+//! - [`store`]: the chunk files of studies and data sets (resume, shards,
+//!   the run's hash, merge);
 //! - [`study`], [`dataset`]: parameter studies and labelled data sets;
 //! - [`io`]: .npy, tables, plots and other files;
 //! - [`cli`]: the `ballpass` command.
@@ -31,6 +35,7 @@ pub mod cli;
 pub mod config;
 pub mod cpu;
 pub mod dataset;
+pub mod design;
 pub mod ensemble;
 pub mod gpu;
 pub mod integrate;
@@ -40,4 +45,5 @@ pub mod model;
 pub mod quasistatic;
 pub mod signal;
 pub mod sim;
+pub mod store;
 pub mod study;

@@ -49,7 +49,7 @@ pub struct Args {
 pub fn run(a: Args) -> Result<()> {
     let out = super::default_out(&a.out, &a.spec, "_data");
     crate::io::check_out_dir(&out, "--out").map_err(anyhow::Error::msg)?;
-    let shard = crate::study::shard_from(a.shard.as_deref()).map_err(anyhow::Error::msg)?;
+    let shard = crate::store::shard_from(a.shard.as_deref())?;
     let mut bar = super::progress::Progress::new("dataset", "simulations", a.quiet);
     let o = dataset::run(&a.spec, &dataset::Options { out: out.clone(), backend: a.backend, shard, quiet: a.quiet }, &mut |p| {
         bar.update(p.simulations_done, p.simulations as f64, &format!("chunk {}/{}", (p.chunks_done + 1).min(p.chunks), p.chunks));

@@ -16,7 +16,7 @@ Every variant is the base case with the --vary values applied; any case key can 
   ballpass ensemble my_case.toml --variants 1024 --vary traction.mu_inf=0.02:0.08 --random --seed 7 --out runs/mu
   ballpass ensemble --variants 3 --vary traction.model=simple,gupta,smooth --json
 LO:HI spreads values evenly over the variants (or uniformly at random with --random, from the
-seed and each variant's index alone); a,b,c cycles a list. The simulation.* settings must be
+seed and each variant's index alone, as a study's uniform [[random]] draws); a,b,c cycles a list. The simulation.* settings must be
 common to all variants. BALLPASS_BACKEND overrides --backend; BALLPASS_ADAPTER picks an adapter
 by name.")]
 pub struct Args {

@@ -93,7 +93,10 @@ pub fn main() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {e:#}");
-            let input = e.is::<crate::config::CaseError>() || e.is::<crate::study::StudyError>();
+            let input = e.is::<crate::config::CaseError>()
+                || e.is::<crate::study::StudyError>()
+                || e.is::<crate::dataset::DatasetError>()
+                || e.is::<crate::store::StoreError>();
             ExitCode::from(if input { 2 } else { 1 })
         }
     }

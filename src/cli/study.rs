@@ -45,7 +45,7 @@ pub struct Args {
 pub fn run(a: Args) -> Result<()> {
     let out = super::default_out(&a.out, &a.study, "_results");
     crate::io::check_out_dir(&out, "--out").map_err(anyhow::Error::msg)?;
-    let shard = study::shard_from(a.shard.as_deref()).map_err(anyhow::Error::msg)?;
+    let shard = crate::store::shard_from(a.shard.as_deref())?;
     let opts = study::Options { out: out.clone(), backend: a.backend, shard, chunk: a.chunk, quiet: a.quiet };
     let bar = super::chunk_bar(a.quiet);
     let o = study::run(&a.study, &opts, &mut |done, total, what| {

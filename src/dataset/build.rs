@@ -12,7 +12,7 @@ use rand_distr::{Distribution, Normal, StandardNormal};
 use super::check;
 use super::spec::{DatasetFile, DatasetSpec};
 use crate::config::{self, Case};
-use crate::study::StudyError;
+use super::DatasetError;
 
 #[derive(Clone, Debug)]
 pub struct Example {
@@ -54,15 +54,15 @@ fn drawn(spec: &DatasetSpec, key: &str, u: f64) -> f64 {
 }
 
 impl Build {
-    pub fn new(path: &Path) -> Result<Self, StudyError> {
-        let text = std::fs::read_to_string(path).map_err(|e| StudyError::Io { path: path.display().to_string(), message: e.to_string() })?;
+    pub fn new(path: &Path) -> Result<Self, DatasetError> {
+        let text = std::fs::read_to_string(path).map_err(|e| DatasetError::read(path, e))?;
         Self::from_text(text, path)
     }
 
-    fn from_text(text: String, path: &Path) -> Result<Self, StudyError> {
-        let file: DatasetFile = toml::from_str(&text).map_err(|e| StudyError::Parse { path: path.display().to_string(), message: e.to_string() })?;
+    fn from_text(text: String, path: &Path) -> Result<Self, DatasetError> {
+        let file: DatasetFile = toml::from_str(&text).map_err(|e| DatasetError::Parse { path: path.display().to_string(), message: e.to_string() })?;
         let spec = file.dataset;
-        let bad = |m: String| StudyError::Invalid(m);
+        let bad = |m: String| DatasetError::Invalid(m);
         check::spec(&spec).map_err(bad)?;
         let warnings: Vec<String> = check::empty_splits(&spec).into_iter().collect();
         // The bearing: a preset or a file next to the dataset file.

@@ -1,6 +1,8 @@
-//! Generating a dataset in resumable, shardable chunks of simulations,
-//! assembling signals.npy + labels.{csv,parquet} + manifest.json, and the
-//! balance and sanity report (RMS, kurtosis, envelope diagnosis vs label).
+//! Generating a dataset in chunks of simulations (resumed, sharded and
+//! merged by the shared store, each chunk a `.npy` of its segments beside
+//! its JSON rows), assembling signals.npy + labels.{csv,parquet} +
+//! manifest.json, and the balance and sanity report (RMS, kurtosis,
+//! envelope diagnosis vs label).
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -15,7 +17,11 @@ use crate::ensemble;
 use crate::io::npy;
 use crate::signal::config::{EnvelopeConfig, FaultFrequencies};
 use crate::signal::envelope::analyze_signal;
-use crate::study::StudyError;
+use crate::store::{self, Kind, Store};
+use super::DatasetError;
+
+/// A dataset's chunk: its rows (JSON) and their signal segments (`.npy`).
+pub const KIND: Kind = Kind { name: "dataset", unit: "examples", side: &["npy"] };
 
 pub struct Options {
     pub out: PathBuf,
@@ -47,54 +53,32 @@ pub struct Progress {
     pub chunks: usize,
 }
 
-fn io_err(p: &Path, e: impl std::fmt::Display) -> StudyError {
-    StudyError::Io { path: p.display().to_string(), message: e.to_string() }
-}
-
-fn chunk_stem(dir: &Path, c: usize) -> PathBuf {
-    dir.join("chunks").join(format!("chunk-{c:06}"))
-}
-
-pub fn run(path: &Path, opts: &Options, progress: &mut dyn FnMut(&Progress)) -> Result<Outcome, StudyError> {
+pub fn run(path: &Path, opts: &Options, progress: &mut dyn FnMut(&Progress)) -> Result<Outcome, DatasetError> {
     let b = Build::new(path)?;
     for w in &b.warnings {
         eprintln!("warning: {w}");
     }
-    let hash = crate::study::run::spec_hash(&b.text);
-    let dir = &opts.out;
-    std::fs::create_dir_all(dir.join("chunks")).map_err(|e| io_err(dir, e))?;
+    let hash = store::spec_hash(&b.text);
     let n = b.examples.len();
-    let size = b.spec.chunk.unwrap_or(32).max(1);
-    let chunks = n.div_ceil(size);
-    if let Ok(m) = std::fs::read(dir.join("manifest.json")) {
-        let m: Value = serde_json::from_slice(&m).unwrap_or(Value::Null);
-        if m["spec_hash"].as_str() != Some(hash.as_str()) {
-            return Err(StudyError::Invalid(format!("{} holds another dataset (hash {}); choose another --out", dir.display(), m["spec_hash"])));
-        }
-    }
+    // The chunk size is the spec's, so the hash covers it.
+    let chunks_store = Store::open(&opts.out, KIND, &hash, b.spec.chunk.unwrap_or(32))?;
+    let size = chunks_store.chunk_size();
+    let chunks = chunks_store.chunks(n);
     let (k, shards) = opts.shard;
-    let mine: Vec<usize> = (0..chunks).filter(|c| c % shards == k - 1).collect();
-    let done = |c: usize| {
-        std::fs::read(chunk_stem(dir, c).with_extension("json"))
-            .ok()
-            .and_then(|x| serde_json::from_slice::<Value>(&x).ok())
-            .is_some_and(|v| v["spec_hash"].as_str() == Some(hash.as_str()))
-            && chunk_stem(dir, c).with_extension("npy").exists()
-    };
-    let todo: Vec<usize> = mine.iter().copied().filter(|&c| !done(c)).collect();
+    let (todo, skipped) = chunks_store.todo(chunks, (k, shards));
     let flag = opts.backend.or(b.examples.first().and_then(|e| e.case.simulation.backend)).unwrap_or(Backend::Auto);
-    let mut sel = ensemble::select(flag).map_err(StudyError::Invalid)?;
+    let mut sel = ensemble::select(flag).map_err(DatasetError::Invalid)?;
     if !opts.quiet {
         eprintln!("backend {}: {} ({})", sel.backend, sel.adapter, sel.note);
-        eprintln!("{n} simulations in {chunks} chunks of {size}; shard {k}/{shards}: {} chunks, {} already done", mine.len(), mine.len() - todo.len());
+        eprintln!("{n} simulations in {chunks} chunks of {size}; shard {k}/{shards}: {} chunks, {skipped} already done", todo.len() + skipped);
     }
     let start = std::time::Instant::now();
     let mut ran = 0usize;
-    let of_run: usize = todo.iter().map(|&c| ((c + 1) * size).min(n) - c * size).sum();
+    let of_run: usize = todo.iter().map(|&c| chunks_store.range(c, n).len()).sum();
     let mut shown = 0.0f64;
     progress(&Progress { simulations_done: 0.0, simulations: of_run, chunks_done: 0, chunks: todo.len() });
     for (i, &c) in todo.iter().enumerate() {
-        let r = c * size..((c + 1) * size).min(n);
+        let r = chunks_store.range(c, n);
         let cases: Vec<_> = b.examples[r.clone()].iter().map(|e| e.case.clone()).collect();
         let mut within = |p: &ensemble::Progress| {
             // A step count of a chunk in flight, or variants finished; never backwards.
@@ -105,7 +89,7 @@ pub fn run(path: &Path, opts: &Options, progress: &mut dyn FnMut(&Progress)) -> 
             shown = shown.max(ran as f64 + done.min(r.len() as f64));
             progress(&Progress { simulations_done: shown, simulations: of_run, chunks_done: i, chunks: todo.len() });
         };
-        let results = ensemble::run_ensemble(&cases, &mut sel, None, &mut within, &mut |_| {}).map_err(StudyError::Invalid)?;
+        let results = ensemble::run_ensemble(&cases, &mut sel, None, &mut within, &mut |_| {}).map_err(DatasetError::Invalid)?;
         let seg = b.spec.segment_samples;
         let mut rows = Vec::new();
         let mut data: Vec<f32> = Vec::new();
@@ -133,7 +117,7 @@ pub fn run(path: &Path, opts: &Options, progress: &mut dyn FnMut(&Progress)) -> 
                     }
                     let x: Vec<f64> = if b.spec.sensor.axis == "z" { &res.signal_z } else { &res.signal_y }.iter().map(|&v| v as f64).collect();
                     let draw = sensor::Draw { snr_db: ex.snr_db, gain_db: ex.gain_db, noise_seed: ex.seed ^ 0x5eed };
-                    let y = sensor::measure(&x, b.sim_rate_hz, b.spec.sampling_rate_hz, &b.spec.sensor, &draw).map_err(StudyError::Invalid)?;
+                    let y = sensor::measure(&x, b.sim_rate_hz, b.spec.sampling_rate_hz, &b.spec.sensor, &draw).map_err(DatasetError::Invalid)?;
                     for (t, v) in record.iter_mut().zip(&y) {
                         *t = *v;
                     }
@@ -161,21 +145,23 @@ pub fn run(path: &Path, opts: &Options, progress: &mut dyn FnMut(&Progress)) -> 
                 data.extend(record[at..at + seg].iter().map(|&v| v as f32));
             }
         }
-        let stem = chunk_stem(dir, c);
-        npy::write_f32_2d(&stem.with_extension("npy"), rows.len(), &data).map_err(|e| io_err(&stem, e))?;
-        let body = json!({"spec_hash": hash, "chunk": c, "examples": [r.start, r.end], "rows": rows});
-        crate::io::write_atomic(&stem.with_extension("json"), &serde_json::to_vec(&body).unwrap()).map_err(|e| io_err(&stem, e))?;
+        let signals = chunks_store.file(c, "npy");
+        npy::write_f32_2d(&signals, rows.len(), &data).map_err(|e| DatasetError::write(&signals, e))?;
+        let mut body = Map::new();
+        body.insert("examples".into(), json!([r.start, r.end]));
+        body.insert("rows".into(), Value::Array(rows));
+        chunks_store.commit(c, body)?;
         ran += r.len();
         shown = ran as f64;
         progress(&Progress { simulations_done: shown, simulations: of_run, chunks_done: i + 1, chunks: todo.len() });
     }
     let wall = start.elapsed().as_secs_f64();
     let info = Info { spec: b.spec.clone(), sim_rate_hz: b.sim_rate_hz, examples: b.examples.len() };
-    let (report, complete) = assemble(dir, &b.text, &hash, &info, chunks, &sel.backend)?;
+    let (report, complete) = assemble(&chunks_store, &b.text, &info, chunks, &sel.backend)?;
     Ok(Outcome {
         examples: n,
         ran_chunks: todo.len(),
-        skipped_chunks: mine.len() - todo.len(),
+        skipped_chunks: skipped,
         backend: sel.backend,
         wall_seconds: wall,
         examples_per_second: ran as f64 / wall.max(1e-9),
@@ -193,34 +179,32 @@ struct Info {
 
 /// Joins the chunks present into signals.npy and labels, writes the
 /// manifest and the report. Examples keep their order; rows are segments.
-fn assemble(dir: &Path, text: &str, hash: &str, b: &Info, chunks: usize, backend: &str) -> Result<(Value, bool), StudyError> {
+fn assemble(chunks_store: &Store, text: &str, b: &Info, chunks: usize, backend: &str) -> Result<(Value, bool), DatasetError> {
+    let dir = chunks_store.dir();
     let mut rows = Vec::new();
     let mut data: Vec<f32> = Vec::new();
-    let mut present = 0;
-    for c in 0..chunks {
-        let stem = chunk_stem(dir, c);
-        let (Ok(j), true) = (std::fs::read(stem.with_extension("json")), stem.with_extension("npy").exists()) else { continue };
-        let v: Value = serde_json::from_slice(&j).map_err(|e| io_err(&stem, e))?;
-        let a = npy::read(&stem.with_extension("npy")).map_err(|e| io_err(&stem, e))?;
+    let done = chunks_store.read_done(chunks)?;
+    let present = done.len();
+    for (c, v) in done {
+        let signals = chunks_store.file(c, "npy");
+        let a = npy::read(&signals).map_err(|e| DatasetError::read(&signals, e))?;
         data.extend(a.data.iter().map(|&x| x as f32));
         rows.extend(v["rows"].as_array().cloned().unwrap_or_default());
-        present += 1;
     }
     let seg = b.spec.segment_samples;
-    npy::write_f32_2d(&dir.join("signals.npy"), rows.len(), &data).map_err(|e| io_err(dir, e))?;
+    npy::write_f32_2d(&dir.join("signals.npy"), rows.len(), &data).map_err(|e| DatasetError::write(&dir.join("signals.npy"), e))?;
     let mut table_rows = rows.clone();
     for (i, r) in table_rows.iter_mut().enumerate() {
         r.as_object_mut().unwrap().insert("row".into(), json!(i));
     }
-    crate::io::table::Table::from_json_rows(&table_rows).write(dir, "labels").map_err(|e| io_err(dir, e))?;
+    crate::io::table::Table::from_json_rows(&table_rows).write(dir, "labels").map_err(|e| DatasetError::write(dir, e))?;
     let report = report(b, &rows, &data);
     let spec_json = serde_json::to_value(&b.spec).unwrap_or(Value::Null);
-    let manifest = json!({
+    let Value::Object(manifest) = json!({
         "kind": "dataset",
         "ballpass_version": env!("CARGO_PKG_VERSION"),
         "spec": spec_json,
         "spec_toml": text,
-        "spec_hash": hash,
         "examples": b.examples,
         "rows": rows.len(),
         "complete": present == chunks,
@@ -237,9 +221,12 @@ fn assemble(dir: &Path, text: &str, hash: &str, b: &Info, chunks: usize, backend
         "warnings": report["warnings"].clone(),
         "labels": ["labels.parquet", "labels.csv"],
         "backend": backend,
-    });
-    crate::io::write_atomic(&dir.join("manifest.json"), &serde_json::to_vec_pretty(&manifest).unwrap()).map_err(|e| io_err(dir, e))?;
-    crate::io::write_atomic(&dir.join("report.json"), &serde_json::to_vec_pretty(&report).unwrap()).map_err(|e| io_err(dir, e))?;
+    }) else {
+        unreachable!("a JSON object")
+    };
+    chunks_store.write_manifest(manifest)?;
+    let p = dir.join("report.json");
+    crate::io::write_atomic(&p, &serde_json::to_vec_pretty(&report).unwrap()).map_err(|e| DatasetError::write(&p, e))?;
     Ok((report, present == chunks))
 }
 
@@ -339,27 +326,13 @@ fn level_ratio(rms: &BTreeMap<String, Vec<f64>>) -> Option<f64> {
 }
 
 /// Joins dataset shards (folders of one spec) into `out`.
-pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Value, StudyError> {
-    let first = &dirs[0];
-    let m: Value = serde_json::from_slice(&std::fs::read(first.join("manifest.json")).map_err(|e| io_err(first, e))?).map_err(|e| io_err(first, e))?;
-    let hash = m["spec_hash"].as_str().unwrap_or("").to_string();
-    std::fs::create_dir_all(out.join("chunks")).map_err(|e| io_err(out, e))?;
-    for d in dirs {
-        let dm: Value = serde_json::from_slice(&std::fs::read(d.join("manifest.json")).map_err(|e| io_err(d, e))?).map_err(|e| io_err(d, e))?;
-        if dm["spec_hash"].as_str() != Some(hash.as_str()) {
-            return Err(StudyError::Invalid(format!("{} holds another dataset", d.display())));
-        }
-        for e in std::fs::read_dir(d.join("chunks")).map_err(|e| io_err(d, e))?.flatten() {
-            if d.as_path() != out {
-                let bytes = std::fs::read(e.path()).map_err(|x| io_err(&e.path(), x))?;
-                crate::io::write_atomic(&out.join("chunks").join(e.file_name()), &bytes).map_err(|x| io_err(out, x))?;
-            }
-        }
-    }
+pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Value, DatasetError> {
+    let (chunks_store, m) = store::merge(dirs, out, KIND)?;
     let text = m["spec_toml"].as_str().unwrap_or("").to_string();
-    let spec: super::spec::DatasetSpec = serde_json::from_value(m["spec"].clone()).map_err(|e| io_err(&first.join("manifest.json"), e))?;
+    let where_ = dirs[0].join("manifest.json");
+    let spec: super::spec::DatasetSpec = serde_json::from_value(m["spec"].clone()).map_err(|e| DatasetError::Parse { path: where_.display().to_string(), message: e.to_string() })?;
     let info = Info { spec, sim_rate_hz: m["simulation_output_rate_hz"].as_f64().unwrap_or(0.0), examples: m["examples"].as_u64().unwrap_or(0) as usize };
     let chunks = m["chunks"].as_u64().unwrap_or(0) as usize;
-    let (report, _) = assemble(out, &text, &hash, &info, chunks, m["backend"].as_str().unwrap_or(""))?;
+    let (report, _) = assemble(&chunks_store, &text, &info, chunks, m["backend"].as_str().unwrap_or(""))?;
     Ok(report)
 }

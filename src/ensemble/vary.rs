@@ -1,12 +1,16 @@
 //! Variants of a base case from `--vary section.key=LO:HI` (or a list
-//! `a,b,c`): evenly spaced over the variants, or drawn uniformly from
-//! (seed, variant index) alone with `random`, so that a variant's values
-//! never depend on how many others run with it or how they are chunked.
-
-use rand::{Rng, SeedableRng};
-use rand_chacha::ChaCha8Rng;
+//! `a,b,c`), as a one-axis design (`crate::design`): every `--vary` key is a
+//! column of the one axis of `--variants` points, LO:HI evenly spaced over
+//! them (a study's `from`/`to`/`steps` sweep) and a list cycled. With
+//! `random`, each LO:HI key is instead a uniform draw of the design, from
+//! (seed, variant index) alone as a study's draws are, so that a variant's
+//! values never depend on how many others run with it or how they are
+//! chunked. Floats on integer keys round as in studies.
 
 use crate::config::{self, Case, CaseError};
+use crate::design::{self, Column, Design, DesignError, Dist, Draw, Sweep};
+
+pub use crate::design::HELD_VARIANT_BYTES;
 
 #[derive(Clone, Debug, PartialEq)]
 pub enum Axis {
@@ -42,35 +46,9 @@ pub fn parse_axis(s: &str) -> Result<Axis, CaseError> {
     Ok(Axis::List { path, values })
 }
 
-/// The value of `axis` for variant `i` of `n`.
-pub fn value(axis: &Axis, k: usize, i: usize, n: usize, random: Option<u64>) -> toml::Value {
-    match axis {
-        Axis::List { values, .. } => values[i % values.len()].clone(),
-        Axis::Range { lo, hi, .. } => {
-            let f = match random {
-                Some(seed) => {
-                    // One stream per (seed, variant); the axis picks its draw.
-                    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ (i as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15));
-                    let mut u = 0.0;
-                    for _ in 0..=k {
-                        u = rng.random::<f64>();
-                    }
-                    u
-                }
-                None if n > 1 => i as f64 / (n - 1) as f64,
-                None => 0.0,
-            };
-            toml::Value::Float(lo + (hi - lo) * f)
-        }
-    }
-}
-
-/// What one resolved variant holds in memory before anything runs: its case
-/// and varied values, with a few kilobytes of their tables.
-pub const HELD_VARIANT_BYTES: usize = std::mem::size_of::<(Case, Vec<(String, toml::Value)>)>() + 4096;
-
 /// The cases of an ensemble: `base` (a preset/file and overrides) with the
-/// axes applied; each varied value is returned with its key.
+/// axes applied; each varied value is returned with its key, in the order
+/// the axes were given.
 pub fn cases(
     source: Option<&str>,
     bearing: Option<&str>,
@@ -80,6 +58,7 @@ pub fn cases(
     random: Option<u64>,
 ) -> Result<Vec<(Case, Vec<(String, toml::Value)>)>, CaseError> {
     crate::io::check_memory(n, HELD_VARIANT_BYTES, "ensemble variants").map_err(|m| CaseError::range("--variants", n, m))?;
+    // The base must hold as given: the integer rule applies to varied values only.
     let base = config::load_case(source, bearing, sets)?;
     for (k, a) in axes.iter().enumerate() {
         if axes[..k].iter().any(|b| b.key() == a.key()) {
@@ -94,38 +73,46 @@ pub fn cases(
     for s in sets {
         ov.push(config::parse_override(s)?);
     }
-    let base_table = base.to_table();
+    if n == 0 {
+        return Ok(Vec::new());
+    }
+    let d = one_axis(user, bearing.map(str::to_string), ov, axes, n, random);
+    let order: Vec<String> = axes.iter().map(Axis::key).collect();
     (0..n)
         .map(|i| {
-            let mut o = ov.clone();
-            let mut values = Vec::new();
-            for (k, a) in axes.iter().enumerate() {
-                let (path, mut v) = match a {
-                    Axis::Range { path, .. } | Axis::List { path, .. } => (path.clone(), value(a, k, i, n, random)),
-                };
-                // Integer keys (balls, strips) stay integers.
-                if let (toml::Value::Float(f), Some(toml::Value::Integer(_))) = (&v, lookup(&base_table, &path)) {
-                    v = toml::Value::Integer(f.round() as i64);
-                }
-                values.push((path.join("."), v.clone()));
-                o.push((path, v));
-            }
-            let case = config::resolve(user.clone(), bearing, &o).map_err(|e| match e {
-                CaseError::Range { key, value, allowed } => {
+            let (case, mut values) = d.variant(i).map_err(|e| match e {
+                DesignError::Variant { source: CaseError::Range { key, value, allowed }, .. } => {
                     CaseError::Range { key: format!("{key} (variant {i})"), value, allowed }
                 }
-                other => other,
+                DesignError::Variant { source, .. } | DesignError::Case(source) => source,
+                DesignError::Invalid(m) => CaseError::Schema { message: m },
             })?;
+            // Draws come after the axis's columns in a design; the table keeps the --vary order.
+            values.sort_by_key(|(k, _)| order.iter().position(|o| o == k));
             Ok((case, values))
         })
         .collect()
 }
 
-fn lookup<'a>(t: &'a toml::Table, path: &[String]) -> Option<&'a toml::Value> {
-    let (last, secs) = path.split_last()?;
-    let mut cur = t;
-    for s in secs {
-        cur = cur.get(s)?.as_table()?;
+/// The one-axis design of `--vary`: lists cycled and LO:HI evenly spaced
+/// over `n` points, or LO:HI drawn uniformly with `random`.
+pub fn one_axis(user: toml::Table, preset: Option<String>, overrides: Vec<(Vec<String>, toml::Value)>, axes: &[Axis], n: usize, random: Option<u64>) -> Design {
+    let mut columns = Vec::new();
+    let mut draws = Vec::new();
+    for a in axes {
+        let key = a.key();
+        let values = match a {
+            Axis::List { values, .. } => (0..n).map(|i| values[i % values.len()].clone()).collect(),
+            Axis::Range { lo, hi, .. } if random.is_some() => {
+                draws.push(Draw { key, dist: Dist::Uniform { low: *lo, high: *hi }, per_ball: false });
+                continue;
+            }
+            Axis::Range { lo, hi, .. } => {
+                let s = Sweep { key: key.clone(), also: Vec::new(), values: None, from: Some(*lo), to: Some(*hi), steps: Some(n), scale: None };
+                design::sweep_values(&s).expect("finite LO:HI over n ≥ 1 points")
+            }
+        };
+        columns.push(Column { key, also: Vec::new(), values });
     }
-    cur.get(last)
+    Design::new(user, preset, overrides, vec![design::Axis { points: n, columns }], draws, 1, random.unwrap_or(0))
 }

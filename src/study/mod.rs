@@ -9,7 +9,8 @@ pub mod spec;
 pub mod summary;
 
 pub use design::Design;
-pub use run::{merge, run, shard_from, Options, Outcome};
+pub use crate::store::shard_from;
+pub use run::{merge, run, Options, Outcome};
 pub use spec::{StudyError, StudySpec};
 
 /// What aggregation needs to know of a study (kept in its manifest).
@@ -23,6 +24,6 @@ pub struct Meta {
 
 impl Meta {
     pub fn of(d: &Design) -> Self {
-        Meta { name: d.spec.study.name.clone(), sweep_keys: d.sweep_keys.clone(), points: d.points.clone(), samples: d.samples }
+        Meta { name: d.spec.study.name.clone(), sweep_keys: d.sweep_keys().to_vec(), points: d.points().to_vec(), samples: d.samples() }
     }
 }

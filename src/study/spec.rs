@@ -21,6 +21,8 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
+pub use crate::design::{Random, Sweep};
+
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct StudySpec {
@@ -55,52 +57,6 @@ pub struct StudySection {
     pub chunk: Option<usize>,
 }
 
-#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct Sweep {
-    pub key: String,
-    /// Further keys that take the same value at every point (e.g. both
-    /// groove curvature factors swept together).
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    pub also: Vec<String>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub values: Option<Vec<toml::Value>>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub from: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub to: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub steps: Option<usize>,
-    /// "linear" (default) or "log" spacing of from/to/steps.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub scale: Option<String>,
-}
-
-#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct Random {
-    pub key: String,
-    pub distribution: String,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub low: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub high: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub mean: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub std: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub median: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub sigma: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub values: Option<Vec<toml::Value>>,
-    /// One draw per ball (only `bearing.ball_diameter_m`: each ball's diameter
-    /// within a tolerance class, the physical source of BPF scatter).
-    #[serde(default)]
-    pub per_ball: bool,
-}
-
 #[derive(Debug, thiserror::Error)]
 pub enum StudyError {
     #[error("cannot read {path}: {message}")]
@@ -111,6 +67,10 @@ pub enum StudyError {
     Invalid(String),
     #[error(transparent)]
     Case(#[from] crate::config::CaseError),
+    #[error(transparent)]
+    Design(#[from] crate::design::DesignError),
+    #[error(transparent)]
+    Store(#[from] crate::store::StoreError),
 }
 
 impl StudySpec {
