@@ -136,8 +136,15 @@ impl Design {
         self.samples
     }
 
+    /// `values` (key, value) under the integer rule, as the case takes them.
+    pub fn rounded(&self, values: &[(String, toml::Value)]) -> Vec<(String, toml::Value)> {
+        let o: Vec<_> = values.iter().map(|(k, v)| (path(k), v.clone())).collect();
+        values.iter().zip(round_integers(&o, &self.base)).map(|((k, _), (_, v))| (k.clone(), v)).collect()
+    }
+
     /// Variant i's case and the values it took, key by key: the axes'
-    /// columns in order, then the draws in order.
+    /// columns in order, then the draws in order (as drawn: a study's
+    /// table has always shown a float swept on an integer key unrounded).
     pub fn variant(&self, i: usize) -> Result<(Case, Vec<(String, toml::Value)>), DesignError> {
         let p = &self.points[self.point_of(i)];
         let mut o = self.overrides.clone();

@@ -89,7 +89,8 @@ pub fn cases(
             })?;
             // Draws come after the axis's columns in a design; the table keeps the --vary order.
             values.sort_by_key(|(k, _)| order.iter().position(|o| o == k));
-            Ok((case, values))
+            // An ensemble's table shows integer keys as the case took them.
+            Ok((case, d.rounded(&values)))
         })
         .collect()
 }
