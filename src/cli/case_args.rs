@@ -40,3 +40,26 @@ pub fn default_out(out: &Option<std::path::PathBuf>, input: &std::path::Path, su
         input.with_file_name(format!("{stem}{suffix}"))
     })
 }
+
+/// `--out DIR --overwrite`: the output folder's policy (`io::out_dir`),
+/// applied before anything runs. A study or dataset passes its spec hash,
+/// so that its own folder resumes.
+#[derive(Args, Debug, Clone, Default)]
+pub struct Overwrite {
+    /// Remove the files of an earlier run in --out first (only a folder that
+    /// a ballpass run wrote, or an empty one; a study's chunks too: it starts over).
+    #[arg(long)]
+    pub overwrite: bool,
+}
+
+impl Overwrite {
+    pub fn prepare(&self, dir: &std::path::Path, command: &str, spec_hash: Option<&str>, quiet: bool) -> Result<(), crate::io::out_dir::OutDirError> {
+        use crate::io::out_dir::{prepare, Prepared, Run};
+        if let Prepared::Overwritten(n) = prepare(dir, &Run { command, spec_hash }, self.overwrite)? {
+            if !quiet {
+                eprintln!("--overwrite: removed {n} entries of the earlier run in {}", dir.display());
+            }
+        }
+        Ok(())
+    }
+}

@@ -31,6 +31,8 @@ pub struct Args {
     pub spec: PathBuf,
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
+    #[command(flatten)]
+    pub overwrite: super::Overwrite,
     /// Where to run (default: the case's simulation.backend, else auto: a
     /// hardware GPU, else the CPU f64 reference; gpu also takes a CPU Vulkan
     /// device such as lavapipe).
@@ -48,7 +50,9 @@ pub struct Args {
 
 pub fn run(a: Args) -> Result<()> {
     let out = super::default_out(&a.out, &a.spec, "_data");
-    crate::io::check_out_dir(&out, "--out").map_err(anyhow::Error::msg)?;
+    // The spec's hash names the run: its own folder resumes.
+    let text = std::fs::read_to_string(&a.spec).map_err(|e| crate::study::StudyError::Io { path: a.spec.display().to_string(), message: e.to_string() })?;
+    a.overwrite.prepare(&out, "dataset", Some(&crate::study::run::spec_hash(&text)), a.quiet)?;
     let shard = crate::study::shard_from(a.shard.as_deref()).map_err(anyhow::Error::msg)?;
     let mut bar = super::progress::Progress::new("dataset", "simulations", a.quiet);
     let o = dataset::run(&a.spec, &dataset::Options { out: out.clone(), backend: a.backend, shard, quiet: a.quiet }, &mut |p| {

@@ -42,11 +42,17 @@ pub struct Args {
     /// Write results.json/.csv, the housing signals (.npy), impacts.csv and run.json here.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
+    #[command(flatten)]
+    pub overwrite: super::Overwrite,
     /// Print per-variant results as a JSON array.
     #[arg(long)]
     pub json: bool,
     #[arg(long, short)]
     pub quiet: bool,
+    /// Print the estimate of memory and time (from a short calibration run
+    /// on the backend) and stop before simulating.
+    #[arg(long)]
+    pub estimate: bool,
 }
 
 /// The built-in default: the Fig. 12 case with a 1 mm × 0.1 mm outer-race
@@ -65,19 +71,23 @@ fn defaults(a: &mut Args) {
 
 pub fn run(mut a: Args) -> Result<()> {
     defaults(&mut a);
-    if let Some(dir) = &a.out {
-        crate::io::check_out_dir(dir, "--out").map_err(anyhow::Error::msg)?;
-    }
     if a.variants == 0 {
         bail!("--variants must be at least 1");
     }
     let axes: Vec<vary::Axis> = a.vary.iter().map(|s| vary::parse_axis(s)).collect::<Result<_, _>>()?;
     let made = vary::cases(a.case.case.as_deref(), a.case.bearing.as_deref(), &a.case.set, &axes, a.variants, a.random.then_some(a.seed))?;
     let (cases, params): (Vec<_>, Vec<_>) = made.into_iter().unzip();
+    if let (Some(dir), false) = (&a.out, a.estimate) {
+        a.overwrite.prepare(dir, "ensemble", None, a.quiet)?;
+    }
     let flag = a.backend.or(cases[0].simulation.backend).unwrap_or(crate::config::Backend::Auto);
     let mut sel = ensemble::select(flag).map_err(anyhow::Error::msg)?;
     if !a.quiet {
         eprintln!("backend {}: {} ({})", sel.backend, sel.adapter, sel.note);
+    }
+    ensemble::estimate::estimate(&cases, ensemble::estimate::Target::Selection(&mut sel), None)?.print(a.quiet && !a.estimate);
+    if a.estimate {
+        return Ok(());
     }
     let bar = if a.quiet { ProgressBar::hidden() } else { ProgressBar::new(cases.len() as u64) };
     bar.set_style(ProgressStyle::with_template("{spinner} [{bar:40}] {pos}/{len} variants {msg} eta {eta}").expect("template").progress_chars("=> "));
@@ -100,7 +110,7 @@ pub fn run(mut a: Args) -> Result<()> {
         Ok(r) => r,
         Err(e) => {
             if let (Some(dir), false) = (&a.out, kept.is_empty()) {
-                let info = json!({"backend": sel.backend, "adapter": sel.adapter, "error": e, "variants": cases.len(), "kept": kept.len()});
+                let info = json!({"backend": sel.backend, "adapter": sel.adapter, "error": e.to_string(), "variants": cases.len(), "kept": kept.len()});
                 ensemble::files::write(dir, &kept, &params, &info, cases[0].simulation.output_rate_hz)?;
                 eprintln!("kept the {} variants read back before the failure in {}", kept.len(), dir.display());
             }

@@ -70,6 +70,8 @@ pub struct Args {
     /// Write the SES and the band (.npy and CSV), report.json and ses.png here.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
+    #[command(flatten)]
+    pub overwrite: super::Overwrite,
     /// The signal's units, for the plot's axis (default: m/s² with --case, else none).
     #[arg(long, value_name = "UNITS")]
     pub units: Option<String>,
@@ -179,6 +181,14 @@ pub fn run(a: Args) -> Result<()> {
     };
     let units = a.units.clone().or_else(|| from_case.as_ref().map(|_| "m/s²".to_string()));
 
+    if let Some(dir) = &a.out {
+        // --overwrite empties the folder: never the one the inputs are in.
+        let inside = |p: &Path| matches!((p.canonicalize(), dir.canonicalize()), (Ok(p), Ok(d)) if p.starts_with(&d));
+        if a.overwrite.overwrite && (inside(&a.file) || a.case.as_deref().is_some_and(|p| inside(p))) {
+            bail!("--out {}: holds the input; --overwrite would remove it (choose another folder)", dir.display());
+        }
+        a.overwrite.prepare(dir, "envelope", None, a.json)?;
+    }
     let cfg = EnvelopeConfig { band, whiten: a.whiten, search_window: a.window, harmonics: a.harmonics, ..Default::default() };
     let len = rows[0].len();
     let analyzer = Analyzer::new(len, fs, cfg).with_context(|| format!("{}", a.file.display()))?;

@@ -16,7 +16,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-pub use case_args::{chunk_bar, default_out, CaseArgs};
+pub use case_args::{chunk_bar, default_out, CaseArgs, Overwrite};
 
 #[derive(Parser, Debug)]
 #[command(
@@ -93,7 +93,7 @@ pub fn main() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {e:#}");
-            let input = e.is::<crate::config::CaseError>() || e.is::<crate::study::StudyError>();
+            let input = e.is::<crate::config::CaseError>() || e.is::<crate::study::StudyError>() || e.is::<crate::io::out_dir::OutDirError>();
             ExitCode::from(if input { 2 } else { 1 })
         }
     }

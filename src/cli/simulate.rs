@@ -25,6 +25,8 @@ pub struct Args {
     /// Write time series (.npy), summary.json, the resolved case and plots here.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
+    #[command(flatten)]
+    pub overwrite: super::Overwrite,
     /// No progress bar.
     #[arg(long, short)]
     pub quiet: bool,
@@ -35,17 +37,25 @@ pub struct Args {
     /// them on a hardware GPU, else the reference; cpu-f32 the kernels' CPU twin.
     #[arg(long, value_enum)]
     pub backend: Option<crate::config::Backend>,
+    /// Print the estimate of memory and time (from a short calibration run
+    /// on the backend) and stop before simulating.
+    #[arg(long)]
+    pub estimate: bool,
 }
 
 pub fn run(a: Args) -> Result<()> {
-    if let Some(dir) = &a.out {
-        crate::io::check_out_dir(dir, "--out").map_err(anyhow::Error::msg)?;
-    }
     let case = a.case.load()?;
+    if let (Some(dir), false) = (&a.out, a.estimate) {
+        a.overwrite.prepare(dir, "simulate", None, a.quiet)?;
+    }
     let flag = a.backend.or(case.simulation.backend).unwrap_or(crate::config::Backend::Cpu);
     let chosen = crate::ensemble::backend::requested(flag).map_err(anyhow::Error::msg)?;
     if chosen != crate::config::Backend::Cpu {
         return on_kernels(&a, case, chosen);
+    }
+    crate::ensemble::estimate::estimate(std::slice::from_ref(&case), crate::ensemble::estimate::Target::Reference, None)?.print(a.quiet && !a.estimate);
+    if a.estimate {
+        return Ok(());
     }
     let bar = if a.quiet { ProgressBar::hidden() } else { ProgressBar::new(1) };
     bar.set_style(
@@ -94,6 +104,10 @@ fn on_kernels(a: &Args, case: crate::config::Case, backend: crate::config::Backe
     let mut sel = crate::ensemble::select(backend).map_err(anyhow::Error::msg)?;
     if !a.quiet {
         eprintln!("backend {}: {} ({})", sel.backend, sel.adapter, sel.note);
+    }
+    crate::ensemble::estimate::estimate(std::slice::from_ref(&case), crate::ensemble::estimate::Target::Selection(&mut sel), None)?.print(a.quiet && !a.estimate);
+    if a.estimate {
+        return Ok(());
     }
     let results = crate::ensemble::run_ensemble(std::slice::from_ref(&case), &mut sel, None, &mut |_| {}, &mut |_| {})
         .map_err(anyhow::Error::msg)?;

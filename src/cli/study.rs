@@ -24,6 +24,8 @@ pub struct Args {
     /// Output folder (default: the study file's name + _results, next to it).
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
+    #[command(flatten)]
+    pub overwrite: super::Overwrite,
     /// Where to run (default: the case's simulation.backend, else auto: a
     /// hardware GPU, else the CPU f64 reference; gpu also takes a CPU Vulkan
     /// device such as lavapipe).
@@ -44,7 +46,9 @@ pub struct Args {
 
 pub fn run(a: Args) -> Result<()> {
     let out = super::default_out(&a.out, &a.study, "_results");
-    crate::io::check_out_dir(&out, "--out").map_err(anyhow::Error::msg)?;
+    // The spec's hash names the run: its own folder resumes.
+    let text = std::fs::read_to_string(&a.study).map_err(|e| crate::study::StudyError::Io { path: a.study.display().to_string(), message: e.to_string() })?;
+    a.overwrite.prepare(&out, "study", Some(&crate::study::run::spec_hash(&text)), a.quiet)?;
     let shard = study::shard_from(a.shard.as_deref()).map_err(anyhow::Error::msg)?;
     let opts = study::Options { out: out.clone(), backend: a.backend, shard, chunk: a.chunk, quiet: a.quiet };
     let bar = super::chunk_bar(a.quiet);
@@ -83,6 +87,8 @@ pub struct MergeArgs {
     pub dirs: Vec<PathBuf>,
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
+    #[command(flatten)]
+    pub overwrite: super::Overwrite,
     #[arg(long)]
     pub json: bool,
 }
@@ -92,6 +98,17 @@ pub fn merge(a: MergeArgs) -> Result<()> {
         .ok()
         .and_then(|b| serde_json::from_slice(&b).ok())
         .ok_or_else(|| anyhow::anyhow!("{}: no manifest.json (not a study or dataset output)", a.dirs[0].display()))?;
+    // The merged folder is a folder of the same run (same spec hash); with
+    // --overwrite it must not be one of the folders merged.
+    let kind = if manifest["kind"] == "dataset" { "dataset" } else { "study" };
+    let hash = manifest["spec_hash"].as_str().or(manifest["study_hash"].as_str());
+    if a.overwrite.overwrite {
+        let same = |d: &std::path::Path| matches!((d.canonicalize(), a.out.canonicalize()), (Ok(x), Ok(y)) if x == y);
+        if let Some(d) = a.dirs.iter().find(|d| same(d)) {
+            anyhow::bail!("--out {}: is one of the folders merged; --overwrite would remove them", d.display());
+        }
+    }
+    a.overwrite.prepare(&a.out, kind, hash, a.json)?;
     if manifest["kind"] == "dataset" {
         let report = crate::dataset::merge(&a.dirs, &a.out)?;
         if a.json {

@@ -83,10 +83,15 @@ pub fn run(path: &Path, opts: &Options, progress: &mut dyn FnMut(&Progress)) -> 
     };
     let todo: Vec<usize> = mine.iter().copied().filter(|&c| !done(c)).collect();
     let flag = opts.backend.or(b.examples.first().and_then(|e| e.case.simulation.backend)).unwrap_or(Backend::Auto);
-    let mut sel = ensemble::select(flag).map_err(StudyError::Invalid)?;
+    let mut sel = ensemble::select(flag).map_err(|e| StudyError::Invalid(e.to_string()))?;
     if !opts.quiet {
         eprintln!("backend {}: {} ({})", sel.backend, sel.adapter, sel.note);
         eprintln!("{n} simulations in {chunks} chunks of {size}; shard {k}/{shards}: {} chunks, {} already done", mine.len(), mine.len() - todo.len());
+    }
+    // The chunks still to run, estimated before they run.
+    let pending: Vec<crate::config::Case> = todo.iter().flat_map(|&c| b.examples[c * size..((c + 1) * size).min(n)].iter().map(|e| e.case.clone())).collect();
+    if !pending.is_empty() {
+        ensemble::estimate::estimate(&pending, ensemble::estimate::Target::Selection(&mut sel), Some(size)).map_err(|e| StudyError::Invalid(e.to_string()))?.print(opts.quiet);
     }
     let start = std::time::Instant::now();
     let mut ran = 0usize;
@@ -105,7 +110,7 @@ pub fn run(path: &Path, opts: &Options, progress: &mut dyn FnMut(&Progress)) -> 
             shown = shown.max(ran as f64 + done.min(r.len() as f64));
             progress(&Progress { simulations_done: shown, simulations: of_run, chunks_done: i, chunks: todo.len() });
         };
-        let results = ensemble::run_ensemble(&cases, &mut sel, None, &mut within, &mut |_| {}).map_err(StudyError::Invalid)?;
+        let results = ensemble::run_ensemble(&cases, &mut sel, None, &mut within, &mut |_| {}).map_err(|e| StudyError::Invalid(e.to_string()))?;
         let seg = b.spec.segment_samples;
         let mut rows = Vec::new();
         let mut data: Vec<f32> = Vec::new();

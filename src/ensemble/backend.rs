@@ -1,5 +1,6 @@
 //! Choosing where an ensemble runs, and saying so.
 
+use super::EnsembleError;
 use crate::config::Backend;
 use crate::gpu::selftest::SelfTest;
 use crate::gpu::{context, GpuEngine};
@@ -24,10 +25,10 @@ pub struct Selection {
 }
 
 /// `BALLPASS_BACKEND` (auto, gpu, cpu, cpu-f32) overrides the request.
-pub fn requested(flag: Backend) -> Result<Backend, String> {
+pub fn requested(flag: Backend) -> Result<Backend, EnsembleError> {
     match std::env::var("BALLPASS_BACKEND") {
         Ok(v) if !v.is_empty() => <Backend as clap::ValueEnum>::from_str(&v, true)
-            .map_err(|_| format!("BALLPASS_BACKEND = {v:?} is not one of auto, gpu, cpu, cpu-f32")),
+            .map_err(|_| EnsembleError::BackendVariable(v.clone())),
         _ => Ok(flag),
     }
 }
@@ -42,7 +43,7 @@ fn reference(note: String) -> Selection {
     }
 }
 
-pub fn select(flag: Backend) -> Result<Selection, String> {
+pub fn select(flag: Backend) -> Result<Selection, EnsembleError> {
     let want = requested(flag)?;
     match want {
         Backend::Cpu => Ok(reference("backend cpu: the CPU f64 reference".into())),
@@ -68,19 +69,16 @@ pub fn select(flag: Backend) -> Result<Selection, String> {
                     };
                     return Ok(reference(why));
                 }
-                None => return Err("backend gpu: no GPU or CPU Vulkan adapter found (install mesa-vulkan-drivers for lavapipe, or use --backend cpu)".into()),
+                None => return Err(EnsembleError::NoAdapter),
             };
             let st = crate::gpu::selftest::run(&ctx)?;
             let adapter = ctx.describe();
             if !st.passed() {
-                let msg = format!(
-                    "{adapter}: the compensated arithmetic self-test failed (Kahan {} vs exact {}, plain {}): its compiler drops compensation terms",
-                    st.compensated, st.exact, st.plain
-                );
+                let e = EnsembleError::SelfTest { adapter: adapter.clone(), compensated: st.compensated, exact: st.exact, plain: st.plain };
                 if want == Backend::Auto {
-                    return Ok(reference(format!("{msg}; falling back to the CPU f64 reference")));
+                    return Ok(reference(format!("{e}; falling back to the CPU f64 reference")));
                 }
-                return Err(msg);
+                return Err(e);
             }
             let label = ctx.backend_label();
             let note = if ctx.is_cpu() {
@@ -88,7 +86,7 @@ pub fn select(flag: Backend) -> Result<Selection, String> {
             } else {
                 format!("running the WGSL kernels on {}", ctx.info.name)
             };
-            let engine = GpuEngine::new(ctx).map_err(|e| e.to_string())?;
+            let engine = GpuEngine::new(ctx)?;
             Ok(Selection { engine: Engines::Gpu(Box::new(engine)), backend: label, adapter, note, selftest: Some(st) })
         }
     }

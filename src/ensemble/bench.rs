@@ -10,6 +10,7 @@ use serde::Serialize;
 use crate::cpu::CpuTwin;
 use crate::kernel::{Engine, Plan};
 use super::variant::Variant;
+use super::EnsembleError;
 use crate::config::{load_case, Case};
 use crate::integrate::Rk4;
 use crate::model::cost;
@@ -52,8 +53,9 @@ pub fn steps_for(variants: usize, budget: f64, min: u32, max: u32) -> u32 {
     ((budget / (variants as f64 * 14.0)) as u32).clamp(min, max)
 }
 
-fn point(backend: &str, variants: usize, steps: u32, seconds: f64) -> Point {
-    let bs = variants as f64 * 14.0 * steps as f64 / seconds;
+/// `balls`: of all `variants` together.
+fn point(backend: &str, variants: usize, balls: usize, steps: u32, seconds: f64) -> Point {
+    let bs = balls as f64 * steps as f64 / seconds;
     Point {
         backend: backend.into(),
         variants,
@@ -65,33 +67,53 @@ fn point(backend: &str, variants: usize, steps: u32, seconds: f64) -> Point {
 }
 
 /// The engine over `steps` steps of `v` variants (set-up excluded).
-pub fn measure_engine(engine: &mut dyn Engine, v: usize, steps: u32) -> Result<Point, String> {
-    let cases = bench_cases(v, steps);
-    let plan = Plan::new(&cases[0].simulation)?;
-    let variants: Vec<Variant> = cases.iter().map(|c| Variant::prepare(c, &plan)).collect::<Result<_, _>>().map_err(|e| e.to_string())?;
+pub fn measure_engine(engine: &mut dyn Engine, v: usize, steps: u32) -> Result<Point, EnsembleError> {
+    measure_engine_on(engine, &bench_cases(v, steps), v, steps)
+}
+
+/// A case cut to `steps` recorded steps, every step an output: what a
+/// measurement of its cost per step runs.
+pub fn shortened(case: &Case, steps: u32) -> Case {
+    let mut c = case.clone();
+    let s = &mut c.simulation;
+    s.settle_s = 0.0;
+    s.settle_revolutions = None;
+    s.sample_rate_hz = None;
+    s.duration_s = (steps as f64 + 1.0) * s.step_s;
+    s.output_rate_hz = 1.0 / s.step_s;
+    c
+}
+
+/// The engine over `steps` steps of `v` variants cycled from `cases`
+/// (already `shortened` to `steps`; set-up excluded).
+pub fn measure_engine_on(engine: &mut dyn Engine, cases: &[Case], v: usize, steps: u32) -> Result<Point, EnsembleError> {
+    let plan = Plan::new(&cases[0].simulation).map_err(EnsembleError::Plan)?;
+    let prepared: Vec<Variant> = cases.iter().take(v).map(|c| Variant::prepare(c, &plan)).collect::<Result<_, _>>()?;
+    let variants: Vec<&Variant> = prepared.iter().cycle().take(v).collect();
+    let balls: usize = variants.iter().map(|x| x.case.bearing.balls as usize).sum();
     let params: Vec<_> = variants.iter().map(|x| x.gpu).collect();
     let surfaces: Vec<_> = variants.iter().map(|x| x.surfaces).collect();
     let states: Vec<_> = variants.iter().map(|x| x.init.clone()).collect();
-    engine.load(&params, &surfaces, &states, &plan).map_err(|e| e.to_string())?;
+    engine.load(&params, &surfaces, &states, &plan)?;
     // Warm-up dispatch (shader compilation, first touch of buffers).
     let warm = engine.max_steps().min(steps).max(1);
-    engine.submit(0..warm, false).map_err(|e| e.to_string())?;
-    engine.collect().map_err(|e| e.to_string())?;
+    engine.submit(0..warm, false)?;
+    engine.collect()?;
     let t0 = Instant::now();
     let mut s = warm;
     let end = warm + steps;
     while s < end {
         let e = (s + engine.max_steps()).min(end);
-        engine.submit(s..e, false).map_err(|x| x.to_string())?;
+        engine.submit(s..e, false)?;
         if engine.pending() > 1 {
-            engine.collect().map_err(|x| x.to_string())?;
+            engine.collect()?;
         }
         s = e;
     }
     while engine.pending() > 0 {
-        engine.collect().map_err(|x| x.to_string())?;
+        engine.collect()?;
     }
-    Ok(point(&engine.backend(), v, steps, t0.elapsed().as_secs_f64()))
+    Ok(point(&engine.backend(), v, balls, steps, t0.elapsed().as_secs_f64()))
 }
 
 /// The f64 reference: `v` independent RK4 integrations, variants in parallel.
@@ -108,17 +130,39 @@ pub fn measure_f64(v: usize, steps: u32) -> Point {
             (m, y, Rk4::new(n))
         })
         .collect();
+    time_f64(&mut runs, steps, 1e-6)
+}
+
+/// The f64 reference on `cases` (their own start and defects), in parallel.
+pub fn measure_f64_on(cases: &[Case], steps: u32) -> Result<Point, EnsembleError> {
+    let mut runs: Vec<_> = cases
+        .par_iter()
+        .map(|c| -> Result<_, EnsembleError> {
+            let p = crate::model::Params::from_case(c).map_err(crate::sim::SimError::from)?;
+            let qs = crate::quasistatic::solve_case(c, &p).map_err(crate::sim::SimError::from)?;
+            let mut m = crate::model::Model::new(p.clone());
+            let y = qs.initial_state(&p, &m.layout);
+            m.place_ball_spalls(&y);
+            let n = y.len();
+            Ok((m, y, Rk4::new(n)))
+        })
+        .collect::<Result<_, _>>()?;
+    Ok(time_f64(&mut runs, steps, cases[0].simulation.step_s))
+}
+
+fn time_f64(runs: &mut [(crate::model::Model<f64>, Vec<f64>, Rk4<f64>)], steps: u32, h: f64) -> Point {
+    let balls = runs.iter().map(|(m, _, _)| m.params.balls).sum();
     let t0 = Instant::now();
     runs.par_iter_mut().for_each(|(m, y, rk)| {
         let mut f = |t: f64, y: &[f64], d: &mut [f64], _: bool| m.derivative(t, y, d, None);
         for i in 0..steps {
-            rk.step(&mut f, i as f64 * 1e-6, 1e-6, y);
+            rk.step(&mut f, i as f64 * h, h, y);
         }
     });
-    point("cpu-f64", v, steps, t0.elapsed().as_secs_f64())
+    point("cpu-f64", runs.len(), balls, steps, t0.elapsed().as_secs_f64())
 }
 
-pub fn measure_twin(v: usize, steps: u32) -> Result<Point, String> {
+pub fn measure_twin(v: usize, steps: u32) -> Result<Point, EnsembleError> {
     let mut t = CpuTwin::new();
     measure_engine(&mut t, v, steps)
 }

@@ -4,12 +4,15 @@
 
 pub mod backend;
 pub mod bench;
+pub mod error;
+pub mod estimate;
 pub mod files;
 pub mod run;
 pub mod variant;
 pub mod vary;
 
 pub use backend::{select, Engines, Selection};
+pub use error::EnsembleError;
 pub use run::{run_chunk, VariantResult};
 pub use variant::Variant;
 
@@ -42,8 +45,8 @@ impl Progress {
 }
 
 /// Every simulation setting must be common to all variants (they advance in lockstep).
-pub fn common_plan(cases: &[Case]) -> Result<Plan, String> {
-    let first = &cases.first().ok_or("an ensemble needs at least one variant")?.simulation;
+pub fn common_plan(cases: &[Case]) -> Result<Plan, EnsembleError> {
+    let first = &cases.first().ok_or(EnsembleError::Empty)?.simulation;
     // Settling given in shaft revolutions: every variant settles for the longest.
     let by_revolutions = cases.iter().all(|c| c.simulation.settle_revolutions.is_some());
     let settle = cases.iter().map(|c| c.simulation.settle_s).fold(0.0, f64::max);
@@ -57,11 +60,11 @@ pub fn common_plan(cases: &[Case]) -> Result<Plan, String> {
             ("output_rate_hz", first.output_rate_hz, s.output_rate_hz),
         ] {
             if a != b {
-                return Err(format!("simulation.{key} differs in variant {i} ({b} vs {a}): the variants of an ensemble advance in lockstep"));
+                return Err(EnsembleError::Lockstep { key, index: i, value: b, first: a });
             }
         }
     }
-    Plan::new(&crate::config::SimulationConfig { settle_s: if by_revolutions { settle } else { first.settle_s }, ..first.clone() })
+    Plan::new(&crate::config::SimulationConfig { settle_s: if by_revolutions { settle } else { first.settle_s }, ..first.clone() }).map_err(EnsembleError::Plan)
 }
 
 /// Runs every case on the selected backend, `chunk` variants at a time
@@ -74,7 +77,7 @@ pub fn run_ensemble(
     chunk: Option<usize>,
     progress: &mut dyn FnMut(&Progress),
     done: &mut dyn FnMut(&[VariantResult]),
-) -> Result<Vec<VariantResult>, String> {
+) -> Result<Vec<VariantResult>, EnsembleError> {
     let plan = common_plan(cases)?;
     let start = std::time::Instant::now();
     let sim_t = plan.total_steps as f64 * plan.step_s;
@@ -103,7 +106,7 @@ pub fn run_ensemble(
     let size = chunk.unwrap_or(4096).min(engine.max_variants()).max(1);
     // Each chunk's signals go through the envelope analysis on the CPU while
     // the device runs the next chunk.
-    std::thread::scope(|scope| -> Result<(), String> {
+    std::thread::scope(|scope| -> Result<(), EnsembleError> {
         let mut analysing: Option<std::thread::ScopedJoinHandle<Vec<VariantResult>>> = None;
         for (k, part) in cases.chunks(size).enumerate() {
             let first = k * size;
@@ -139,7 +142,7 @@ pub fn run_ensemble(
                             done(&rs);
                             results.extend(rs);
                         }
-                        return Err(format!("{e}; the {} variants read back before it are kept", results.len()));
+                        return Err(EnsembleError::Failed { source: e, kept: results.len() });
                     }
                 }
             };

@@ -51,7 +51,7 @@ pub fn cpu_adapter_name() -> Option<String> {
     adapters.iter().map(|a| a.get_info()).find(|i| i.device_type == DeviceType::Cpu).map(|i| i.name)
 }
 
-pub fn open(allow_cpu: bool) -> Result<Option<GpuContext>, String> {
+pub fn open(allow_cpu: bool) -> Result<Option<GpuContext>, super::GpuError> {
     let instance = wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
     let mut adapters = pollster::block_on(instance.enumerate_adapters(wgpu::Backends::all()));
     let want = std::env::var("BALLPASS_ADAPTER").ok().map(|s| s.to_lowercase());
@@ -71,6 +71,6 @@ pub fn open(allow_cpu: bool) -> Result<Option<GpuContext>, String> {
         required_limits: limits.clone(),
         ..Default::default()
     }))
-    .map_err(|e| format!("cannot open {}: {e}", info.name))?;
+    .map_err(|e| super::GpuError::Open { adapter: info.name.clone(), message: e.to_string() })?;
     Ok(Some(GpuContext { adapter, device, queue, info, limits }))
 }

@@ -77,7 +77,7 @@ fn storage(dev: &wgpu::Device, label: &str, contents: &[u8], extra: wgpu::Buffer
 
 impl GpuEngine {
     pub fn new(ctx: GpuContext) -> Result<Self, EngineError> {
-        let module = shaders::compose(shaders::STEP).map_err(EngineError::Setup)?;
+        let module = shaders::compose(shaders::STEP).map_err(|e| EngineError::Setup(e.to_string()))?;
         let sm = unsafe {
             ctx.device.create_shader_module_trusted(
                 wgpu::ShaderModuleDescriptor { label: Some("step"), source: wgpu::ShaderSource::Naga(std::borrow::Cow::Owned(module)) },

@@ -9,3 +9,16 @@ pub mod shaders;
 
 pub use context::GpuContext;
 pub use kernel::GpuEngine;
+
+/// What can go wrong on the device side before an engine runs.
+#[derive(Debug, thiserror::Error)]
+pub enum GpuError {
+    /// A WGSL module that does not compose or parse (naga's report).
+    #[error("{0}")]
+    Shader(String),
+    #[error("cannot open {adapter}: {message}")]
+    Open { adapter: String, message: String },
+    /// The device failed while polling or mapping a buffer.
+    #[error("{0}")]
+    Device(String),
+}

@@ -7,6 +7,7 @@ use wgpu::util::DeviceExt;
 
 use super::context::GpuContext;
 use super::shaders;
+use super::GpuError;
 use crate::kernel::selftest::{exact, TERMS, TINY};
 
 #[derive(Clone, Copy, Debug, serde::Serialize)]
@@ -26,7 +27,7 @@ impl SelfTest {
     }
 }
 
-pub fn run(ctx: &GpuContext) -> Result<SelfTest, String> {
+pub fn run(ctx: &GpuContext) -> Result<SelfTest, GpuError> {
     let module = shaders::compose(shaders::SELFTEST)?;
     let dev = &ctx.device;
     let sm = unsafe {
@@ -79,8 +80,8 @@ pub fn run(ctx: &GpuContext) -> Result<SelfTest, String> {
     enc.copy_buffer_to_buffer(&out, 0, &read, 0, 12);
     ctx.queue.submit([enc.finish()]);
     read.map_async(wgpu::MapMode::Read, .., |_| {});
-    dev.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| e.to_string())?;
-    let v: Vec<f32> = bytemuck::cast_slice(&read.get_mapped_range(..).map_err(|e| e.to_string())?).to_vec();
+    dev.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| GpuError::Device(e.to_string()))?;
+    let v: Vec<f32> = bytemuck::cast_slice(&read.get_mapped_range(..).map_err(|e| GpuError::Device(e.to_string()))?).to_vec();
     read.unmap();
     Ok(SelfTest { compensated: v[0], plain: v[1], unprotected: v[2], exact: exact() })
 }

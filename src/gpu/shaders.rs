@@ -1,6 +1,7 @@
 //! The WGSL sources, composed from `shaders/shared/` modules with naga_oil.
 //! Embedded at build time, so the binary runs anywhere without the tree.
 
+use super::GpuError;
 use naga_oil::compose::{ComposableModuleDescriptor, Composer, NagaModuleDescriptor, ShaderLanguage};
 
 /// Shared modules in import order (each imports only earlier ones).
@@ -21,7 +22,7 @@ pub const STEP: (&str, &str) = ("shaders/step.wgsl", include_str!("../../shaders
 pub const SELFTEST: (&str, &str) = ("shaders/selftest.wgsl", include_str!("../../shaders/selftest.wgsl"));
 
 /// A validated naga module of `main` with the shared modules composed in.
-pub fn compose(main: (&str, &str)) -> Result<naga::Module, String> {
+pub fn compose(main: (&str, &str)) -> Result<naga::Module, GpuError> {
     let mut composer = Composer::default();
     for (path, source) in SHARED {
         let added = composer.add_composable_module(ComposableModuleDescriptor {
@@ -31,14 +32,14 @@ pub fn compose(main: (&str, &str)) -> Result<naga::Module, String> {
             ..Default::default()
         });
         if let Err(e) = added {
-            return Err(e.emit_to_string(&composer));
+            return Err(GpuError::Shader(e.emit_to_string(&composer)));
         }
     }
     let made = composer.make_naga_module(NagaModuleDescriptor { source: main.1, file_path: main.0, ..Default::default() });
-    made.map_err(|e| e.emit_to_string(&composer))
+    made.map_err(|e| GpuError::Shader(e.emit_to_string(&composer)))
 }
 
 /// The shared layout module alone (for the layout tests).
-pub fn layout_module() -> Result<naga::Module, String> {
-    naga::front::wgsl::parse_str(&SHARED[0].1.replace("#define_import_path ballpass::layout", "")).map_err(|e| e.emit_to_string(SHARED[0].1))
+pub fn layout_module() -> Result<naga::Module, GpuError> {
+    naga::front::wgsl::parse_str(&SHARED[0].1.replace("#define_import_path ballpass::layout", "")).map_err(|e| GpuError::Shader(e.emit_to_string(SHARED[0].1)))
 }

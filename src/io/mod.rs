@@ -1,24 +1,11 @@
-//! Files in and out: `.npy` arrays, PNG plots, atomic writes.
+//! Files in and out: `.npy` arrays, PNG plots, atomic writes, the output-folder policy.
 
 pub mod npy;
+pub mod out_dir;
 pub mod plot;
 pub mod table;
 
 use std::path::Path;
-
-/// Makes sure an output folder can be written before anything is computed
-/// into it: it is created if absent, must not be a file, and must accept a
-/// file. The error names the path and the option.
-pub fn check_out_dir(dir: &Path, option: &str) -> Result<(), String> {
-    if dir.exists() && !dir.is_dir() {
-        return Err(format!("{option} {}: is a file, not a folder; choose a folder", dir.display()));
-    }
-    std::fs::create_dir_all(dir).map_err(|e| format!("{option} {}: cannot create the folder ({e})", dir.display()))?;
-    let probe = dir.join(format!(".ballpass-write-check{}", std::process::id()));
-    std::fs::write(&probe, b"").map_err(|e| format!("{option} {}: cannot write into the folder ({e})", dir.display()))?;
-    let _ = std::fs::remove_file(&probe);
-    Ok(())
-}
 
 /// Memory the system can still give this process (MemAvailable of
 /// /proc/meminfo), where the system says.

@@ -122,7 +122,7 @@ pub fn run(study_file: &Path, opts: &Options, progress: &mut dyn FnMut(usize, us
     for i in 0..n {
         cases.push(design.variant(i)?);
     }
-    ensemble::common_plan(&cases.iter().map(|(c, _)| c.clone()).collect::<Vec<_>>()).map_err(StudyError::Invalid)?;
+    ensemble::common_plan(&cases.iter().map(|(c, _)| c.clone()).collect::<Vec<_>>()).map_err(|e| StudyError::Invalid(e.to_string()))?;
     let hash = spec_hash(&text);
     let dir = &opts.out;
     std::fs::create_dir_all(dir.join("chunks")).map_err(|e| StudyError::Io { path: dir.display().to_string(), message: e.to_string() })?;
@@ -160,13 +160,18 @@ pub fn run(study_file: &Path, opts: &Options, progress: &mut dyn FnMut(usize, us
     let todo: Vec<usize> = mine.iter().copied().filter(|&c| !chunk_done(dir, c, &hash)).collect();
     let skipped = mine.len() - todo.len();
     let flag = opts.backend.or(cases.first().and_then(|(c, _)| c.simulation.backend)).unwrap_or(Backend::Auto);
-    let mut sel = ensemble::select(flag).map_err(StudyError::Invalid)?;
+    let mut sel = ensemble::select(flag).map_err(|e| StudyError::Invalid(e.to_string()))?;
     if !opts.quiet {
         eprintln!("backend {}: {} ({})", sel.backend, sel.adapter, sel.note);
         eprintln!(
             "{n} variants in {chunks} chunks of {size}; shard {k}/{shards}: {} chunks, {skipped} already done",
             mine.len()
         );
+    }
+    // The chunks still to run, estimated before they run.
+    let pending: Vec<crate::config::Case> = todo.iter().flat_map(|&c| cases[c * size..((c + 1) * size).min(n)].iter().map(|(c, _)| c.clone())).collect();
+    if !pending.is_empty() {
+        ensemble::estimate::estimate(&pending, ensemble::estimate::Target::Selection(&mut sel), Some(size)).map_err(|e| StudyError::Invalid(e.to_string()))?.print(opts.quiet);
     }
     let start = std::time::Instant::now();
     let sim_t = cases[0].0.simulation.duration_s + cases[0].0.simulation.settle_s;
@@ -175,7 +180,7 @@ pub fn run(study_file: &Path, opts: &Options, progress: &mut dyn FnMut(usize, us
         let range = c * size..((c + 1) * size).min(n);
         let part: Vec<_> = cases[range.clone()].iter().map(|(c, _)| c.clone()).collect();
         progress(done, todo.len(), &format!("chunk {c} (variants {}–{})", range.start, range.end - 1));
-        let results = ensemble::run_ensemble(&part, &mut sel, None, &mut |_| {}, &mut |_| {}).map_err(StudyError::Invalid)?;
+        let results = ensemble::run_ensemble(&part, &mut sel, None, &mut |_| {}, &mut |_| {}).map_err(|e| StudyError::Invalid(e.to_string()))?;
         let rows: Vec<Value> = results
             .iter()
             .map(|r| {
