@@ -159,9 +159,9 @@ fn a_long_run_is_warned_of_before_it_starts() {
     assert!(e.contains("warning: this run is estimated to take about") && e.contains("over an hour"), "{e}");
     let took: Vec<&str> = e.split("take about ").nth(1).unwrap().split(' ').take(2).collect();
     assert!(took[1] == "h" || took[1] == "d", "{e}");
-    // Even --quiet keeps the warning; a short case has none.
+    // --estimate prints it under --quiet too; a short case has no warning.
     let q = err(&ok(&[&["simulate", "--estimate", "--quiet"][..], &long].concat()));
-    assert!(q.contains("warning: this run is estimated") && !q.contains("estimate: 1 variant"), "{q}");
+    assert!(q.contains("warning: this run is estimated") && q.contains("estimate: 1 variant"), "{q}");
     let short = err(&ok(&[&["simulate", "--estimate"][..], &SHORT].concat()));
     assert!(short.contains("estimate: 1 variant") && !short.contains("warning"), "{short}");
     let ens = err(&ok(&[&["ensemble", "--estimate", "--variants", "4", "--backend", "cpu"][..], &long].concat()));
