@@ -198,7 +198,7 @@ mod tests {
         assert_eq!(e.lines().len(), 1);
         e.seconds = 3700.0;
         let l = e.lines();
-        assert!(l[1].starts_with("warning") && l[1].contains("1 h 02 min"), "{l:?}");
+        assert!(l[1].starts_with("warning") && l[1].contains("1 h 01 min"), "{l:?}");
         assert_eq!(duration_text(200_000.0), "2 d 07 h");
     }
 }
