@@ -16,7 +16,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-pub use case_args::{chunk_bar, default_out, CaseArgs};
+pub use case_args::{chunk_bar, default_out, CaseArgs, Overwrite};
 
 #[derive(Parser, Debug)]
 #[command(
@@ -96,7 +96,8 @@ pub fn main() -> ExitCode {
             let input = e.is::<crate::config::CaseError>()
                 || e.is::<crate::study::StudyError>()
                 || e.is::<crate::dataset::DatasetError>()
-                || e.is::<crate::store::StoreError>();
+                || e.is::<crate::store::StoreError>()
+                || e.is::<crate::io::out_dir::OutDirError>();
             ExitCode::from(if input { 2 } else { 1 })
         }
     }

@@ -53,12 +53,15 @@ fn shard(v: Option<&Bound<'_, PyAny>>) -> PyResult<(usize, usize)> {
     crate::study::shard_from(text.as_deref()).map_err(case_error)
 }
 
-fn out_dir(out: Option<PathBuf>, spec: &Spec, suffix: &str) -> PyResult<PathBuf> {
+/// The output folder, under the CLI's policy: fresh, this run's own (resumed), or refused.
+fn out_dir(out: Option<PathBuf>, spec: &Spec, suffix: &str, command: &str) -> PyResult<PathBuf> {
     if out.is_none() && spec._file.is_some() {
         return Err(case_error("out: a spec given as a dict needs an output folder"));
     }
     let out = crate::cli::default_out(&out, &spec.path, suffix);
-    crate::io::check_out_dir(&out, "out").map_err(case_error)?;
+    let text = std::fs::read_to_string(&spec.path).map_err(|e| case_error(format!("{}: {e}", spec.path.display())))?;
+    let hash = crate::store::spec_hash(&text);
+    crate::io::out_dir::prepare(&out, &crate::io::out_dir::Run { command, spec_hash: Some(&hash) }, false).map_err(case_error)?;
     Ok(out)
 }
 
@@ -75,7 +78,7 @@ pub(crate) fn study<'py>(
     progress: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let s = spec(study, "study", "base")?;
-    let out = out_dir(out, &s, "_results")?;
+    let out = out_dir(out, &s, "_results", "study")?;
     let opts = crate::study::Options { out: out.clone(), backend: backend_of(backend)?, shard: self::shard(shard)?, chunk, quiet: progress.is_none() };
     let o = detached(py, progress, |p| crate::study::run(&s.path, &opts, &mut |done, total, _| p.set(done as f64, total as f64)))?.map_err(case_error)?;
     let d = PyDict::new(py);
@@ -109,7 +112,7 @@ pub(crate) fn dataset<'py>(
     progress: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let s = self::spec(spec, "dataset", "bearing")?;
-    let out = out_dir(out, &s, "_data")?;
+    let out = out_dir(out, &s, "_data", "dataset")?;
     let opts = crate::dataset::Options { out: out.clone(), backend: backend_of(backend)?, shard: self::shard(shard)?, quiet: progress.is_none() };
     let o = detached(py, progress, |p| crate::dataset::run(&s.path, &opts, &mut |x| p.set(x.simulations_done, x.simulations as f64)))?.map_err(case_error)?;
     let d = PyDict::new(py);

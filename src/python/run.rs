@@ -66,9 +66,9 @@ pub(crate) fn simulate<'py>(
     let series = PyDict::new(py);
     if chosen != Backend::Cpu {
         let (sel, r) = detached(py, progress, |p| -> Result<_, String> {
-            let mut sel = ens::select(chosen)?;
+            let mut sel = ens::select(chosen).map_err(|e| e.to_string())?;
             let mut on = |x: &ens::Progress| p.set(x.steps_done as f64, x.steps as f64);
-            let mut rs = ens::run_ensemble(std::slice::from_ref(&case), &mut sel, None, &mut on, &mut |_| {})?;
+            let mut rs = ens::run_ensemble(std::slice::from_ref(&case), &mut sel, None, &mut on, &mut |_| {}).map_err(|e| e.to_string())?;
             Ok(((sel.backend, sel.adapter, sel.note), rs.remove(0)))
         })?
         .map_err(run_error)?;
@@ -212,14 +212,14 @@ pub(crate) fn ensemble<'py>(
     let flag = self::backend(backend)?.or(cases[0].simulation.backend).unwrap_or(Backend::Auto);
     let start = std::time::Instant::now();
     let (sel, results) = detached(py, progress, |p| -> Result<_, String> {
-        let mut sel = ens::select(flag)?;
+        let mut sel = ens::select(flag).map_err(|e| e.to_string())?;
         let n = cases.len() as f64;
         // Variants finished, with the fraction of the chunk in flight.
         let mut on = |x: &ens::Progress| {
             let frac = if x.steps > 0 && x.steps_done < x.steps { x.steps_done as f64 / x.steps as f64 } else { 0.0 };
             p.set((x.variants_done as f64 + frac * (x.variants - x.variants_done) as f64).min(n), n)
         };
-        let rs = ens::run_ensemble(&cases, &mut sel, chunk, &mut on, &mut |_| {})?;
+        let rs = ens::run_ensemble(&cases, &mut sel, chunk, &mut on, &mut |_| {}).map_err(|e| e.to_string())?;
         Ok(((sel.backend, sel.adapter, sel.note), rs))
     })?
     .map_err(run_error)?;
