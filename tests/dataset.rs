@@ -93,7 +93,11 @@ assert x.shape == (16, 512) == tuple(m["signals"]["shape"]), x.shape
 assert len(labels) == len(csv) == 16
 assert list(labels["example_id"]) == list(csv["example_id"])
 assert sorted(labels["class"].unique()) == ["ball", "healthy", "inner", "outer"]
-assert sorted(labels["operating.shaft_rpm"].unique()) == [3000, 6000]
+assert sorted(labels.operating_shaft_rpm.unique()) == [3000, 6000]
+assert list(labels.columns) == list(csv.columns) and all(c.isidentifier() for c in labels.columns), list(labels.columns)
+assert labels.diverged.dtype == np.bool_ and not labels.diverged.any(), labels.diverged.dtype
+# Seeds span all 64 bits: none lost to a signed column.
+assert labels.seed.notna().all() and labels.seed.dtype == np.uint64 and labels.seed.max() >= 2**63, labels.seed.dtype
 per_class = labels[labels.segment == 0].groupby("class").size().to_dict()
 counts = {k: sum(v.values()) for k, v in m["class_counts"].items()}
 assert per_class == counts == {"ball": 2, "healthy": 2, "inner": 2, "outer": 2}, (per_class, counts)

@@ -22,7 +22,8 @@ A dataset file:
   [dataset.overrides]   \"traction.mu_inf\" = 0.05
 Outputs in DIR: signals.npy (float32, rows × segment_samples: one row per segment), labels.parquet
 and labels.csv (a row per segment: example_id, segment, split, class, severity, every sampled
-parameter, BPFs, seed, RMS, kurtosis, envelope diagnosis), manifest.json, report.json; chunks/
+parameter with _ for its dots (operating_shaft_rpm), BPFs, seed, RMS, kurtosis, envelope diagnosis,
+diverged), manifest.json, report.json; chunks/
 makes reruns resume. Splits are by simulation, stratified by class. report.json holds a shortcut
 check (level-only and RMS + kurtosis classifiers against chance) and warnings. Progress goes to
 stderr: a bar on a terminal, else a log line every BALLPASS_PROGRESS_INTERVAL_S (30) s. See

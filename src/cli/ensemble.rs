@@ -39,7 +39,7 @@ pub struct Args {
     /// Variants per chunk (default: as many as the device holds, up to 4096).
     #[arg(long)]
     pub chunk: Option<usize>,
-    /// Write results.json/.csv, the housing signals (.npy), impacts.csv and run.json here.
+    /// Write results.json/.csv/.parquet, the housing signals (.npy), impacts.csv and run.json here.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     /// Print per-variant results as a JSON array.

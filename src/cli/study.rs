@@ -15,7 +15,8 @@ A study file names a base case and what varies:
   [[random]]     key = \"traction.mu_inf\", distribution = \"uniform\", low = 0.02, high = 0.08
                  (normal: mean, std | truncnormal: mean, std, low, high | lognormal: median, sigma |
                   choice: values; per_ball = true on bearing.ball_diameter_m draws every ball's size)
-Outputs in DIR: results.csv/.parquet (a row per variant), summary.json, plots (error_vs_<key>.png,
+Outputs in DIR: results.csv/.parquet (a row per variant; a key's dots become _ in its column:
+defect_race), summary.json, plots (error_vs_<key>.png,
 histogram_<output>.png), chunks/ (one file per finished chunk: reruns skip them).
 Examples in examples/studies/. On a cluster: --shard K/N (or Slurm's job-array variables) and
 `ballpass merge DIR...`; see examples/slurm/study-array.sh.")]

@@ -1,5 +1,6 @@
-//! What `ensemble --out DIR` writes: per-variant results (JSON and CSV),
-//! the housing signals as one float32 matrix, the impacts, and the run.
+//! What `ensemble --out DIR` writes: per-variant results (JSON, and a
+//! table as CSV and Parquet), the housing signals as one float32 matrix,
+//! the impacts, and the run.
 
 use std::path::Path;
 
@@ -35,29 +36,24 @@ pub fn write(dir: &Path, results: &[VariantResult], params: &[Vec<(String, toml:
     let objects = result_objects(results, params);
     crate::io::write_atomic(&dir.join("results.json"), &serde_json::to_vec_pretty(&objects)?)?;
     written.push("results.json".into());
-    // A flat CSV of the scalar keys, one row per variant.
-    let mut keys: Vec<String> = Vec::new();
+    // The table: a row per variant, the top-level keys then the varied
+    // parameters (nested values stay in results.json).
+    let mut keys: Vec<&str> = Vec::new();
     for o in &objects {
-        for (k, v) in o.as_object().unwrap() {
-            if (v.is_number() || v.is_string() || v.is_null() || v.is_boolean()) && !keys.contains(k) {
-                keys.push(k.clone());
+        for k in o.as_object().unwrap().keys().filter(|k| *k != "parameters") {
+            if !keys.contains(&k.as_str()) {
+                keys.push(k);
             }
         }
     }
-    let pkeys: Vec<String> = params.first().map(|p| p.iter().map(|(k, _)| k.clone()).collect()).unwrap_or_default();
-    let mut w = csv::Writer::from_writer(Vec::new());
-    let mut header = keys.clone();
-    header.extend(pkeys.iter().cloned());
-    w.write_record(&header)?;
-    for o in &objects {
-        let mut row: Vec<String> = keys.iter().map(|k| o.get(k).map(cell).unwrap_or_default()).collect();
-        for k in &pkeys {
-            row.push(o.get("parameters").and_then(|p| p.get(k)).map(cell).unwrap_or_default());
-        }
-        w.write_record(&row)?;
+    let column = |pick: &dyn Fn(&Value) -> Option<&Value>| objects.iter().map(|o| pick(o).cloned().unwrap_or(Value::Null)).collect::<Vec<_>>();
+    let mut columns: Vec<(String, Vec<Value>)> = keys.iter().map(|&k| (k.to_string(), column(&|o| o.get(k)))).collect();
+    for (k, _) in params.first().map(|p| p.as_slice()).unwrap_or_default() {
+        columns.push((k.clone(), column(&|o| o.get("parameters").and_then(|p| p.get(k)))));
     }
-    crate::io::write_atomic(&dir.join("results.csv"), &w.into_inner()?)?;
+    crate::io::table::Table::from_columns(columns, objects.len()).write(dir, "results")?;
     written.push("results.csv".into());
+    written.push("results.parquet".into());
     let n = results.iter().map(|r| r.signal_y.len()).max().unwrap_or(0);
     for (name, pick) in [("housing_acceleration_y.npy", 0), ("housing_acceleration_z.npy", 1)] {
         let mut m = vec![f32::NAN; results.len() * n];
@@ -92,12 +88,4 @@ pub fn write(dir: &Path, results: &[VariantResult], params: &[Vec<(String, toml:
     crate::io::write_atomic(&dir.join("run.json"), &serde_json::to_vec_pretty(&run)?)?;
     written.push("run.json".into());
     Ok(written)
-}
-
-fn cell(v: &Value) -> String {
-    match v {
-        Value::Null => String::new(),
-        Value::String(s) => s.clone(),
-        other => other.to_string(),
-    }
 }
