@@ -98,16 +98,26 @@ pub fn estimate(cases: &[Case], target: Target, chunk: Option<usize>) -> Result<
     // hundred), each cut to a few thousand steps; a run shorter than that
     // is measured on a tenth of its own length.
     let t0 = Instant::now();
-    let (point, backend) = match target {
-        Target::Reference => calibrate_reference(&cases[..at_once.min(cases.len())], steps)?,
+    let measured = match target {
+        Target::Reference => calibrate_reference(&cases[..at_once.min(cases.len())], steps),
         Target::Selection(sel) => match &mut sel.engine {
-            Engines::Reference => calibrate_reference(&cases[..at_once.min(cases.len())], steps)?,
+            Engines::Reference => calibrate_reference(&cases[..at_once.min(cases.len())], steps),
             Engines::Gpu(g) => {
                 let cap = if sel.backend == "gpu" { 4096 } else { 64 };
-                (calibrate_engine(g.as_mut(), &cases[..at_once.min(cases.len())], steps, cap)?, sel.backend.clone())
+                calibrate_engine(g.as_mut(), &cases[..at_once.min(cases.len())], steps, cap).map(|p| (p, sel.backend.clone()))
             }
-            Engines::Twin(t) => (calibrate_engine(t, &cases[..at_once.min(cases.len())], steps, 64)?, sel.backend.clone()),
+            Engines::Twin(t) => calibrate_engine(t, &cases[..at_once.min(cases.len())], steps, 64).map(|p| (p, sel.backend.clone())),
         },
+    };
+    // A calibration that cannot run (a record too short to cut, say) leaves the time unestimated;
+    // the run itself goes on and reports its own errors.
+    let (point, backend) = match measured {
+        Ok(m) => m,
+        Err(EstimateError::Calibration(e)) => {
+            let basis = format!("not measured: {e}");
+            return Ok(Estimate { variants: cases.len(), steps, ball_steps, memory_bytes: memory, available_bytes: available, ball_steps_per_second: f64::NAN, seconds: f64::NAN, basis });
+        }
+        Err(e) => return Err(e),
     };
     let rate = point.ball_steps_per_second;
     let basis = format!(
@@ -158,6 +168,17 @@ impl Estimate {
     /// The estimate, and over an hour a warning, as lines for stderr.
     pub fn lines(&self) -> Vec<String> {
         let avail = self.available_bytes.map(|a| format!(" of {:.1} GB available", a as f64 * 1e-9)).unwrap_or_default();
+        if !self.seconds.is_finite() {
+            return vec![format!(
+                "estimate: {} variant{} × {} steps = {:.3e} ball-steps; time not estimated ({}); memory about {:.3} GB{avail}",
+                self.variants,
+                if self.variants == 1 { "" } else { "s" },
+                self.steps,
+                self.ball_steps,
+                self.basis,
+                self.memory_bytes * 1e-9
+            )];
+        }
         let mut out = vec![format!(
             "estimate: {} variant{} × {} steps = {:.3e} ball-steps at {:.3e} ball-steps/s ({}): about {}; memory about {:.3} GB{avail}",
             self.variants,
@@ -200,5 +221,10 @@ mod tests {
         let l = e.lines();
         assert!(l[1].starts_with("warning") && l[1].contains("1 h 01 min"), "{l:?}");
         assert_eq!(duration_text(200_000.0), "2 d 07 h");
+        // A calibration that could not run: no time, no warning, the reason said.
+        e.seconds = f64::NAN;
+        e.basis = "not measured: too short".into();
+        let l = e.lines();
+        assert!(l.len() == 1 && l[0].contains("time not estimated (not measured: too short)"), "{l:?}");
     }
 }
