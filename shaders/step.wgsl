@@ -3,7 +3,7 @@
 // reduced in ball order in workgroup memory (no float atomics, so results do
 // not depend on scheduling). Twin: src/cpu/step.rs.
 
-#import ballpass::layout::{GpuCrossing, GpuImpact, BODY_VARS, SHAFT_ANGLE, BALL_VARS, BODY_MODES, MAX_MODES, UNSET, FAIL_BALL_STRIDE, FAIL_BODIES}
+#import ballpass::layout::{GpuCrossing, GpuImpact, BODY_VARS, SHAFT_ANGLE, BALL_VARS, BODY_MODES, MAX_MODES, UNSET, FAIL_BALL_STRIDE, FAIL_BODIES, FIR_SLOTS_PER_LANE}
 #import ballpass::bindings::{run, params, taps, balls, bodies, fir, signal, impacts, VID, P}
 #import ballpass::math::{kahan, not_finite, atan_acc, PI, TWO_PI_HI, TWO_PI_LO}
 #import ballpass::ball::{Bodies, BallOutput, DefectProbe, ball_forces, bodies_derivative, spall_of}
@@ -195,9 +195,9 @@ fn main(@builtin(local_invocation_index) li: u32, @builtin(workgroup_id) wid: ve
         wg_status[lv] = status;
     }
     // This lane's filter slots: lane, lane + lanes, …
-    var acc_fir: array<vec2<f32>, 8>;
+    var acc_fir: array<vec2<f32>, FIR_SLOTS_PER_LANE>;
     if valid {
-        for (var k = 0u; k < 8u; k++) {
+        for (var k = 0u; k < FIR_SLOTS_PER_LANE; k++) {
             let s = lane + k * lanes;
             if s < run.slots {
                 acc_fir[k] = fir[vs * run.slots + s];
@@ -339,7 +339,7 @@ fn main(@builtin(local_invocation_index) li: u32, @builtin(workgroup_id) wid: ve
                 for (var vi = first_iv; vi <= iv; vi++) {
                     let ivu = u32(vi);
                     let n_max = ivu / m;
-                    for (var k = 0u; k < 8u; k++) {
+                    for (var k = 0u; k < FIR_SLOTS_PER_LANE; k++) {
                         let slot = lane + k * lanes;
                         if slot >= kk {
                             break;
@@ -428,7 +428,7 @@ fn main(@builtin(local_invocation_index) li: u32, @builtin(workgroup_id) wid: ve
         bodies[vs] = bd;
     }
     if valid {
-        for (var k = 0u; k < 8u; k++) {
+        for (var k = 0u; k < FIR_SLOTS_PER_LANE; k++) {
             let s = lane + k * lanes;
             if s < run.slots {
                 fir[vs * run.slots + s] = acc_fir[k];

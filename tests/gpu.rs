@@ -126,6 +126,18 @@ fn every_branch_agrees_with_cpu_f64() {
     }
 }
 
+#[test]
+fn a_filter_longer_than_the_kernel_holds_is_refused_at_load() {
+    let c = case(&SHORT);
+    let mut plan = Plan::new(&c.simulation).unwrap();
+    let v = Variant::prepare(&c, &plan).unwrap();
+    let mut e = engine();
+    assert!(e.load(&[v.gpu], &[v.surfaces], &[v.init.clone()], &plan).is_ok(), "{} slots fit", plan.slots);
+    plan.slots = 1000;
+    let err = e.load(&[v.gpu], &[v.surfaces], &[v.init.clone()], &plan).err().expect("refused").to_string();
+    assert!(err.contains("1000 slots") && err.contains("--backend cpu"), "{err}");
+}
+
 /// A 3.5 mm × 0.1 mm outer spall, F_a = 1000 N: the ball drops into the
 /// pit, hangs free of both races and strikes the far lip at kN.
 const WIDE: [&str; 4] = ["defect.race=outer", "defect.angle_deg=90", "defect.width_m=3.5e-3", "operating.axial_load_n=1000"];

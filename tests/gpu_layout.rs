@@ -106,6 +106,7 @@ fn rust_and_wgsl_constants_agree() {
         ("UNSET", UNSET as usize),
         ("FAIL_BALL_STRIDE", FAIL_BALL_STRIDE),
         ("FAIL_BODIES", FAIL_BODIES),
+        ("FIR_SLOTS_PER_LANE", FIR_SLOTS_PER_LANE),
     ] {
         assert_eq!(wgsl.get(name), Some(&rust), "{name}: WGSL {:?} vs Rust {rust}", wgsl.get(name));
     }

@@ -22,6 +22,8 @@ const WORKGROUP: u32 = 64u;
 const UNSET: u32 = 0xffffffffu;
 const FAIL_BALL_STRIDE: u32 = 16u;
 const FAIL_BODIES: u32 = 1024u;
+// Twin of kernel::layout::FIR_SLOTS_PER_LANE: the polyphase filter's slots one lane holds.
+const FIR_SLOTS_PER_LANE: u32 = 8u;
 
 struct GpuRace {
     groove_offset_r: f32,

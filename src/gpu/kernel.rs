@@ -179,6 +179,16 @@ impl Engine for GpuEngine {
         if let Some(n) = self.dispatch_steps {
             self.max_steps = n.max(1);
         }
+        // Each lane carries a fixed number of the filter's outputs in flight; more would be lost silently.
+        let capacity = self.lanes * crate::kernel::layout::FIR_SLOTS_PER_LANE as u32;
+        if plan.slots > capacity {
+            return Err(EngineError::Setup(format!(
+                "the output filter needs {} slots per variant, more than the kernel holds ({capacity}: {} lanes × {}); run this case on the CPU paths (--backend cpu or cpu-f32)",
+                plan.slots,
+                self.lanes,
+                crate::kernel::layout::FIR_SLOTS_PER_LANE
+            )));
+        }
         let mut plan = plan.clone();
         plan.impact_capacity = 64 + self.max_steps / 32;
         let per = self.bytes_per_variant(self.lanes, &plan);

@@ -41,6 +41,9 @@ pub const UNSET: u32 = u32::MAX;
 /// j · FAIL_BALL_STRIDE + k, body variable k is FAIL_BODIES + k.
 pub const FAIL_BALL_STRIDE: usize = 16;
 pub const FAIL_BODIES: usize = 1024;
+/// Slots of the polyphase filter one lane of the kernel holds (step.wgsl's `acc_fir`): a variant
+/// with `lanes` lanes carries at most `FIR_SLOTS_PER_LANE · lanes` outputs in flight.
+pub const FIR_SLOTS_PER_LANE: usize = 8;
 const _: () = assert!(BALL_VARS <= FAIL_BALL_STRIDE && MAX_BALLS * FAIL_BALL_STRIDE <= FAIL_BODIES);
 
 /// The variable a divergence code names.
