@@ -164,3 +164,39 @@ fn calibrate_second() {
         eprintln!("best other-family score, {:5.1} %: {:.2}", 100.0 * p, v[((v.len() - 1) as f64 * p).round() as usize]);
     }
 }
+
+/// Development aid for changes that must leave the analysis unchanged:
+/// `BENCH_RECORDS_OUT=DIR BENCH_RECORDS=n cargo test --release --test envelope_benchmark -- --ignored write_records`
+/// writes the first n evaluation records whose bearing is a preset as
+/// `DIR/rec<i>.npy`, and `DIR/list.txt` with a line `i fs preset shaft_hz`
+/// per record, so that two builds' `ballpass envelope --json` reports on
+/// them can be compared byte for byte (the records come from the
+/// independent generator, whatever the analysis).
+#[test]
+#[ignore]
+fn write_records() {
+    let Ok(dir) = std::env::var("BENCH_RECORDS_OUT") else { return };
+    let dir = std::path::Path::new(&dir);
+    std::fs::create_dir_all(dir).unwrap();
+    let preset = |name: &str| match name {
+        "6205" => Some("skf6205"),
+        "7014-like" => Some("niu2015"),
+        "ER-12K" => Some("mfs-rotor-3/4in"),
+        "7018-like" => Some("h7018c"),
+        _ => None,
+    };
+    let mut list = String::new();
+    let mut i = 0;
+    let mut written = 0;
+    while written < count(96) {
+        let case = bench::draw(bench::EVALUATION_SET, i, false);
+        if let Some(p) = preset(case.spec.bearing.name) {
+            let rec = case.spec.generate();
+            ballpass::io::npy::write_f64_2d(&dir.join(format!("rec{i}.npy")), 1, &rec.signal).unwrap();
+            list += &format!("{i} {} {p} {}\n", case.spec.fs, rec.kinematics.shaft);
+            written += 1;
+        }
+        i += 1;
+    }
+    std::fs::write(dir.join("list.txt"), list).unwrap();
+}

@@ -18,26 +18,49 @@ pub(super) fn locate(view: &SesView, f: &FaultFrequencies, search: &Search, s: &
         Some(l) if l.significant() => (l.freq_hz, 2),
         _ => (search.ftf.expected_hz, 2 + (0.05 * search.ftf.expected_hz / view.df).ceil() as usize),
     };
-    let locate_all = |taken: Option<&Family>, scratch: &mut LocatorScratch| {
-        let mut families = vec![
-            view.family(Fault::Outer, &search.bpfo, None, taken, s, scratch),
-            view.family(Fault::Inner, &search.bpfi, Some(("shaft", f.shaft_hz, 2)), taken, s, scratch),
-            view.family(Fault::Ball, &search.bsf, Some(("FTF", ftf_hz, ftf_r)), taken, s, scratch),
-        ];
-        if search.source == SearchSource::Kinematic {
-            diagnosis::mark_shaft_harmonics(&mut families, f.shaft_hz, view.df);
-        }
-        families
-    };
-    let mut families = locate_all(None, scratch);
+    let targets = [
+        (Fault::Outer, &search.bpfo, None),
+        (Fault::Inner, &search.bpfi, Some(("shaft", f.shaft_hz, 2))),
+        (Fault::Ball, &search.bsf, Some(("FTF", ftf_hz, ftf_r))),
+    ];
+    let kinematic = search.source == SearchSource::Kinematic;
+    let mut terms = std::mem::take(&mut scratch.comb_terms);
+    let mut choices = [None; 3];
+    let mut families: Vec<Family> = (0..3)
+        .map(|i| {
+            let (fault, window, modulation) = targets[i];
+            let (fam, choice) = view.family(fault, window, modulation, s, scratch, &mut terms[i]);
+            choices[i] = choice;
+            fam
+        })
+        .collect();
+    if kinematic {
+        diagnosis::mark_shaft_harmonics(&mut families, f.shaft_hz, view.df);
+    }
+    let as_located = families.clone();
     diagnosis::resolve(&mut families, view.df);
     // A second fault: with the strongest family accepted and kept as it is,
     // the others are located again among the lines it does not explain (its
     // comb can capture another family's candidate fundamental, whose own
     // lines then go unseen), each gives up the lines on the first's pattern
-    // that it still measured, and they are resolved among themselves.
+    // that it still measured, and they are resolved among themselves. A
+    // family whose defining line stays the same is the one located first.
     if let Some(first) = families.iter().filter(|fam| fam.score >= s.min_score).max_by(|a, b| a.score.total_cmp(&b.score)).cloned() {
-        let mut others: Vec<Family> = locate_all(Some(&first), scratch).into_iter().filter(|fam| fam.fault != first.fault).collect();
+        let mut others: Vec<Family> = (0..3)
+            .filter(|&i| targets[i].0 != first.fault)
+            .map(|i| {
+                let (fault, window, modulation) = targets[i];
+                match view.family_beside(fault, window, modulation, &first, (choices[i], &terms[i]), s, scratch) {
+                    Some(mut fam) => {
+                        if kinematic {
+                            diagnosis::mark_shaft_harmonics(std::slice::from_mut(&mut fam), f.shaft_hz, view.df);
+                        }
+                        fam
+                    }
+                    None => as_located[i].clone(),
+                }
+            })
+            .collect();
         for fam in others.iter_mut() {
             diagnosis::claim(&first, fam, view.df);
         }
@@ -48,6 +71,7 @@ pub(super) fn locate(view: &SesView, f: &FaultFrequencies, search: &Search, s: &
             }
         }
     }
+    scratch.comb_terms = terms;
     let (diagnosis, detected, evidence) = diagnosis::diagnose(&families, s.min_score, s.min_second_score);
 
     for fam in &families {

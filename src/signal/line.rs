@@ -18,6 +18,8 @@
 
 use rustfft::num_complex::Complex;
 
+use super::rangemax::RangeArgmax;
+
 /// The squared envelope and its spectrum, as the locator reads them.
 pub(crate) struct SesView<'a> {
     /// SES bins E[j], j = 0..=M/2, of the M-sample squared envelope.
@@ -77,6 +79,10 @@ pub(crate) struct LocatorScratch {
     thresholds: std::collections::HashMap<(usize, usize), f64>,
     pub(super) sums: Vec<Complex<f64>>,
     pub(super) windows: Vec<Complex<f64>>,
+    /// Window maxima of the current signal's SES power.
+    argmax: RangeArgmax,
+    /// Comb terms of the outer, inner and ball family searches.
+    pub(super) comb_terms: [Vec<f64>; 3],
 }
 
 impl LocatorScratch {
@@ -84,6 +90,7 @@ impl LocatorScratch {
     pub fn reset(&mut self) {
         self.default_floors.clear();
         self.floors.clear();
+        self.argmax.clear();
     }
 }
 
@@ -271,8 +278,11 @@ impl<'a> SesView<'a> {
         maxima.into_iter().map(|m| m.0).collect()
     }
 
-    /// Strongest bin within ±r of `centre` (small windows: raw power).
-    pub(super) fn best_near(&self, centre: f64, r: usize) -> Option<usize> {
+    /// Strongest bin within ±r of `centre` (small windows: raw power); the
+    /// last of equal maxima. Powers are finite and ≥ 0 (a non-finite signal
+    /// is refused before), so the window-maximum table's `>=` orders them as
+    /// `total_cmp` would.
+    pub(super) fn best_near(&self, centre: f64, r: usize, scratch: &mut LocatorScratch) -> Option<usize> {
         let c = (centre / self.df).round();
         if !(c.is_finite() && c >= 0.0) {
             return None;
@@ -283,17 +293,7 @@ impl<'a> SesView<'a> {
         if lo > hi {
             return None;
         }
-        // The last of equal maxima, as `max_by` gives; powers are finite and
-        // ≥ 0 (a non-finite signal is refused before), so `>=` orders them as
-        // `total_cmp` would, at a fraction of its cost in this hot loop.
-        let p = &self.power[lo..=hi];
-        let mut best = 0;
-        for (i, &v) in p.iter().enumerate().skip(1) {
-            if v >= p[best] {
-                best = i;
-            }
-        }
-        Some(lo + best)
+        Some(scratch.argmax.argmax(self.power, lo, hi))
     }
 }
 

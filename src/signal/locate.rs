@@ -91,43 +91,182 @@ const TAKEN_ORDERS: i32 = 12;
 /// Significant harmonics a family needs.
 const MIN_HARMONICS: usize = 2;
 
+/// Bins either side of a comb harmonic's centre searched for its line (±0.2 %).
+fn comb_radius(centre: f64, df: f64) -> usize {
+    1 + (0.002 * centre / df).ceil() as usize
+}
+
+/// A family search's comb terms: computed (and kept), or those kept.
+enum Terms<'t> {
+    Fill(&'t mut Vec<f64>),
+    Reuse(&'t [f64]),
+}
+
 impl<'a> SesView<'a> {
-    /// How well the harmonics of `f0` stand out: Σ over harmonics 1..=count
-    /// of the dB above the floor (0 for bins below it), plus, for a modulated
-    /// family, the weaker of the two sidebands ±`modulation_hz`. A carrier
-    /// beats its own sidebands here: their harmonics are higher-order
-    /// sidebands, and only the carrier has strong lines on both sides.
-    fn comb(&self, f0: f64, count: usize, modulation_hz: Option<f64>, taken: Option<&Family>, scratch: &mut LocatorScratch) -> f64 {
-        let db_at = |centre: f64, scratch: &mut LocatorScratch| {
-            let r = 1 + (0.002 * centre / self.df).ceil() as usize;
+    /// The comb's terms at candidate `f0`, appended to `out`: the dB above
+    /// the floor of the strongest bin near each harmonic 1..=count, then of
+    /// the sidebands f0 ∓ `modulation_hz` of a modulated family (NaN: no bin
+    /// there, or no sideband).
+    fn comb_terms(&self, f0: f64, count: usize, modulation_hz: Option<f64>, scratch: &mut LocatorScratch, out: &mut Vec<f64>) {
+        let mut db_at = |centre: f64| {
+            self.best_near(centre, comb_radius(centre, self.df), scratch)
+                .map_or(f64::NAN, |k| 10.0 * (self.power[k] / self.floor(k, scratch)).max(1.0).log10())
+        };
+        for h in 1..=count {
+            out.push(db_at(h as f64 * f0));
+        }
+        match modulation_hz.filter(|&fm| fm > 0.0 && f0 > fm) {
+            Some(fm) => {
+                out.push(db_at(f0 - fm));
+                out.push(db_at(f0 + fm));
+            }
+            None => out.extend([f64::NAN, f64::NAN]),
+        }
+    }
+
+    /// How well the harmonics of `f0` stand out, from its comb terms: Σ over
+    /// harmonics 1..=count of the dB above the floor (0 for bins below it),
+    /// plus, for a modulated family, the weaker of the two sidebands
+    /// ±`modulation_hz`. A carrier beats its own sidebands here: their
+    /// harmonics are higher-order sidebands, and only the carrier has strong
+    /// lines on both sides.
+    fn comb(&self, f0: f64, count: usize, modulation_hz: Option<f64>, taken: Option<&Family>, terms: &[f64]) -> f64 {
+        let db_at = |centre: f64, term: f64| {
             // A line of a family already accepted is no evidence for another.
-            if taken.is_some_and(|t| explains_hz(t, centre, (r as f64 + 0.5) * self.df + 5e-4 * centre, TAKEN_ORDERS)) {
+            if taken.is_some_and(|t| explains_hz(t, centre, (comb_radius(centre, self.df) as f64 + 0.5) * self.df + 5e-4 * centre, TAKEN_ORDERS)) {
                 return Some(0.0);
             }
-            self.best_near(centre, r).map(|k| 10.0 * (self.power[k] / self.floor(k, scratch)).max(1.0).log10())
+            (!term.is_nan()).then_some(term)
         };
         let mut total = 0.0;
         for h in 1..=count {
-            let Some(db) = db_at(h as f64 * f0, scratch) else { break };
+            let Some(db) = db_at(h as f64 * f0, terms[h - 1]) else { break };
             total += db;
         }
         if let Some(fm) = modulation_hz.filter(|&fm| fm > 0.0 && f0 > fm) {
-            let lower = db_at(f0 - fm, scratch).unwrap_or(0.0);
-            let upper = db_at(f0 + fm, scratch).unwrap_or(0.0);
+            let lower = db_at(f0 - fm, terms[count]).unwrap_or(0.0);
+            let upper = db_at(f0 + fm, terms[count + 1]).unwrap_or(0.0);
             total += lower.min(upper);
         }
         total
     }
 
+    /// The candidate fundamentals of a family's window (clipped to the
+    /// spectrum) and their step; `None` if nothing of it is in the spectrum.
+    fn candidates(&self, window: &Window) -> Option<(f64, f64, usize)> {
+        let lo = window.lo_hz.max(2.0 * self.df);
+        let hi = window.hi_hz.min((self.max_bin.saturating_sub(2)) as f64 * self.df);
+        if hi < lo {
+            return None;
+        }
+        let step = 0.5 * self.df;
+        Some((lo, hi, ((hi - lo) / step).floor() as usize))
+    }
+
     /// Locates one family (outer, inner or ball) whose fundamental lies in
-    /// `window`; with `taken`, the lines of that accepted family are not
-    /// candidates (a second fault is looked for beside the first).
+    /// `window`. `terms` receives every candidate's comb terms, and the
+    /// defining line chosen (order, bin) is returned with the family: the
+    /// search beside an accepted family ([`SesView::family_beside`]) starts
+    /// from both.
     pub fn family(
         &self,
         fault: Fault,
         window: &Window,
         modulation: Option<(&'static str, f64, usize)>,
-        taken: Option<&Family>,
+        s: &LocatorSettings,
+        scratch: &mut LocatorScratch,
+        terms: &mut Vec<f64>,
+    ) -> (Family, Option<(usize, usize)>) {
+        terms.clear();
+        let choice = self.choose(fault, window, modulation.map(|m| m.1), None, Terms::Fill(terms), scratch);
+        (self.measure_family(fault, window, modulation, choice, s, scratch), choice)
+    }
+
+    /// Locates the family again with the lines of the accepted family
+    /// `taken` left out of its candidates (a second fault is looked for
+    /// beside the first), from the first search's `terms` and choice.
+    /// `None`: the same defining line as the first search, hence the same
+    /// family (nothing after the choice depends on `taken`).
+    #[allow(clippy::too_many_arguments)]
+    pub fn family_beside(
+        &self,
+        fault: Fault,
+        window: &Window,
+        modulation: Option<(&'static str, f64, usize)>,
+        taken: &Family,
+        first: (Option<(usize, usize)>, &[f64]),
+        s: &LocatorSettings,
+        scratch: &mut LocatorScratch,
+    ) -> Option<Family> {
+        let choice = self.choose(fault, window, modulation.map(|m| m.1), Some(taken), Terms::Reuse(first.1), scratch);
+        (choice != first.0).then(|| self.measure_family(fault, window, modulation, choice, s, scratch))
+    }
+
+    /// The defining line (order, bin) of the family in `window`: the
+    /// fundamental with the best comb, then its fundamental's or second
+    /// harmonic's bin.
+    fn choose(&self, fault: Fault, window: &Window, f_mod: Option<f64>, taken: Option<&Family>, terms: Terms, scratch: &mut LocatorScratch) -> Option<(usize, usize)> {
+        // The comb of every candidate fundamental in the window (half-bin
+        // steps), so that a train whose fundamental is buried but whose
+        // harmonics show is found, and a sideband stronger than its carrier,
+        // or a stray line, is not taken for it.
+        let comb_harmonics = if fault == Fault::Ball { 4 } else { 3 };
+        let (lo, _, steps) = self.candidates(window)?;
+        let step = 0.5 * self.df;
+        let stride = comb_harmonics + 2;
+        let mut fresh = Vec::new();
+        let values: &[f64] = match terms {
+            Terms::Fill(v) => {
+                for i in 0..=steps {
+                    self.comb_terms(lo + i as f64 * step, comb_harmonics, f_mod, scratch, v);
+                }
+                v
+            }
+            Terms::Reuse(v) if v.len() == (steps + 1) * stride => v,
+            // Terms of another window (never from `family`): computed here.
+            Terms::Reuse(_) => {
+                for i in 0..=steps {
+                    self.comb_terms(lo + i as f64 * step, comb_harmonics, f_mod, scratch, &mut fresh);
+                }
+                &fresh
+            }
+        };
+        let mut best: Option<(f64, f64)> = None;
+        for (i, t) in values.chunks_exact(stride).enumerate() {
+            let f0 = lo + i as f64 * step;
+            let c = self.comb(f0, comb_harmonics, f_mod, taken, t);
+            if best.is_none_or(|b| c > b.0) {
+                best = Some((c, f0));
+            }
+        }
+        let (_, coarse) = best?;
+        // The defining line: the fundamental or, when stronger, the second
+        // harmonic (a weak fundamental; 2 × BSF for balls), refined.
+        let mut defining: Option<(usize, usize, f64)> = None; // (order, bin, P/floor)
+        for order in [1usize, 2] {
+            let r = 1 + (0.5 * order as f64).ceil() as usize;
+            let centre = order as f64 * coarse;
+            if taken.is_some_and(|t| explains_hz(t, centre, (r as f64 + 0.5) * self.df + 5e-4 * centre, TAKEN_ORDERS)) {
+                continue;
+            }
+            if let Some(k) = self.best_near(order as f64 * coarse, r, scratch) {
+                let v = self.power[k] / self.floor(k, scratch);
+                if defining.is_none_or(|d| v > d.2) {
+                    defining = Some((order, k, v));
+                }
+            }
+        }
+        defining.map(|(order, k, _)| (order, k))
+    }
+
+    /// The family measured from its defining line (`None`: no family: no
+    /// lines): harmonics, the fundamental refined, sidebands.
+    fn measure_family(
+        &self,
+        fault: Fault,
+        window: &Window,
+        modulation: Option<(&'static str, f64, usize)>,
+        choice: Option<(usize, usize)>,
         s: &LocatorSettings,
         scratch: &mut LocatorScratch,
     ) -> Family {
@@ -144,46 +283,9 @@ impl<'a> SesView<'a> {
             modulation_hz: modulation.map(|m| m.1),
             score: 0.0,
         };
-        // The comb of every candidate fundamental in the window (half-bin
-        // steps), so that a train whose fundamental is buried but whose
-        // harmonics show is found, and a sideband stronger than its carrier,
-        // or a stray line, is not taken for it.
-        let comb_harmonics = if fault == Fault::Ball { 4 } else { 3 };
+        let (Some((order, k)), Some((lo, hi, _))) = (choice, self.candidates(window)) else { return family };
         let f_mod = modulation.map(|m| m.1);
-        let lo = window.lo_hz.max(2.0 * self.df);
-        let hi = window.hi_hz.min((self.max_bin.saturating_sub(2)) as f64 * self.df);
-        if hi < lo {
-            return family;
-        }
-        let step = 0.5 * self.df;
-        let steps = ((hi - lo) / step).floor() as usize;
-        let mut best: Option<(f64, f64)> = None;
-        for i in 0..=steps {
-            let f0 = lo + i as f64 * step;
-            let c = self.comb(f0, comb_harmonics, f_mod, taken, scratch);
-            if best.is_none_or(|b| c > b.0) {
-                best = Some((c, f0));
-            }
-        }
-        let Some((_, coarse)) = best else { return family };
-        // The defining line: the fundamental or, when stronger, the second
-        // harmonic (a weak fundamental; 2 × BSF for balls), refined.
         let window_bins = ((hi - lo) / self.df).ceil() as usize + 1;
-        let mut defining: Option<(usize, usize, f64)> = None; // (order, bin, P/floor)
-        for order in [1usize, 2] {
-            let r = 1 + (0.5 * order as f64).ceil() as usize;
-            let centre = order as f64 * coarse;
-            if taken.is_some_and(|t| explains_hz(t, centre, (r as f64 + 0.5) * self.df + 5e-4 * centre, TAKEN_ORDERS)) {
-                continue;
-            }
-            if let Some(k) = self.best_near(order as f64 * coarse, r) {
-                let v = self.power[k] / self.floor(k, scratch);
-                if defining.is_none_or(|d| v > d.2) {
-                    defining = Some((order, k, v));
-                }
-            }
-        }
-        let Some((order, k, _)) = defining else { return family };
         let duration = self.envelope.len() as f64 / self.fs_env;
         let max_hz = self.max_bin as f64 * self.df;
         let f_cand = (k as f64 + self.candan(k)) * self.df / order as f64;
@@ -198,7 +300,7 @@ impl<'a> SesView<'a> {
                 break;
             }
             let r = 2 + (0.002 * expected / self.df).ceil() as usize;
-            let Some(kh) = self.best_near(expected, r) else { break };
+            let Some(kh) = self.best_near(expected, r, scratch) else { break };
             let searched = if h <= 2 { window_bins * h } else { 2 * r + 1 };
             family.harmonics.push(self.measure(kh, searched, s.false_alarm, scratch));
         }
@@ -270,7 +372,7 @@ impl<'a> SesView<'a> {
                         // A sideband is a peak of its own: a window's highest bin on the
                         // rising skirt of a stronger line beside it (a carrier a few bins
                         // away in a short record) is that line, not a sideband.
-                        if let Some(k) = self.best_near(centre, r).filter(|&k| self.power[k] >= self.power[k - 1] && self.power[k] >= self.power[k + 1]) {
+                        if let Some(k) = self.best_near(centre, r, scratch).filter(|&k| self.power[k] >= self.power[k - 1] && self.power[k] >= self.power[k + 1]) {
                             let line = self.measure(k, 2 * r + 1, s.false_alarm, scratch);
                             family.sidebands.push((h, order, line, h as f64 * family.expected_hz + order as f64 * f_mod));
                         }

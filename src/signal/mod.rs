@@ -8,6 +8,7 @@
 //! [`kurtogram`] (the most impulsive band), [`whiten`] (cepstral pre-whitening),
 //! [`findings`] (fault-frequency location and diagnosis, into the report):
 //! [`line`] (one line's floor, sub-bin frequency and significance),
+//! [`rangemax`] (the strongest bin of a window in O(1)),
 //! [`tracker`] (its mean frequency by phase tracking), [`locate`] (each
 //! fault's family of lines), [`diagnosis`] (which families are present);
 //! [`input`] (CSV, .npy, WAV), [`synth`] (test signals with known truth),
@@ -23,6 +24,7 @@ pub mod kurtogram;
 pub mod line;
 pub mod locate;
 pub mod plot;
+pub mod rangemax;
 pub mod report;
 pub mod resample;
 pub mod search;
