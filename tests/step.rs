@@ -73,6 +73,15 @@ fn an_ensemble_shares_the_smallest_step_and_a_given_one_wins() {
         assert_eq!(c.simulation.step_s, StepSize::Seconds(healthy.min(spall)));
     }
     assert!(why.contains("variant 1"), "{why}");
+    // A step once chosen is carried by the cases with its reason: the estimate,
+    // the run and the plan that follow neither solve each quasi-static start
+    // again nor report the step as given, and a reference run says why too.
+    let (again, why_again) = common_step(&resolved).unwrap();
+    assert_eq!(why_again, why);
+    assert_eq!(again, resolved);
+    let mut one = resolved[0].clone();
+    (one.simulation.settle_s, one.simulation.duration_s) = (0.002, 0.004);
+    assert_eq!(sim::run(&one, None).unwrap().summary.step_reason, why);
     let given = [case(&["simulation.step_s=2e-6"]), case(&SPALL)];
     let (resolved, why) = common_step(&given).unwrap();
     assert!(resolved.iter().all(|c| c.simulation.step_s == StepSize::Seconds(2e-6)), "{why}");

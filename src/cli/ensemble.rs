@@ -77,6 +77,9 @@ pub fn run(mut a: Args) -> Result<()> {
     let axes: Vec<vary::Axis> = a.vary.iter().map(|s| vary::parse_axis(s)).collect::<Result<_, _>>()?;
     let made = vary::cases(a.case.case.as_deref(), a.case.bearing.as_deref(), &a.case.set, &axes, a.variants, a.random.then_some(a.seed))?;
     let (cases, params): (Vec<_>, Vec<_>) = made.into_iter().unzip();
+    // An automatic step is chosen once (each variant's quasi-static start)
+    // and carried by the cases to the estimate, the run and the plan.
+    let (cases, _) = ensemble::common_step(&cases).map_err(anyhow::Error::msg)?;
     if let (Some(dir), false) = (&a.out, a.estimate) {
         a.overwrite.prepare(dir, "ensemble", None, a.quiet)?;
     }

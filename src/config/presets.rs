@@ -83,6 +83,7 @@ fn fig12_case() -> Case {
             duration_s: 0.1,
             settle_s: 0.1,
             step_s: StepSize::Auto,
+            step_reason: None,
             output_rate_hz: 50_000.0,
             integrator: Integrator::Rk4,
             backend: None,

@@ -271,6 +271,12 @@ pub struct SimulationConfig {
     /// seconds, or `"auto"`: chosen per case before the run from what
     /// limits it (docs/model.md §7).
     pub step_s: StepSize,
+    /// Why `step_s` has its value, once an automatic step was chosen for this
+    /// case (by `ensemble::common_step`): later stages report it rather than
+    /// "as given", without solving the quasi-static start again. Never read
+    /// from a case file.
+    #[serde(skip)]
+    pub step_reason: Option<String>,
     /// Housing-signal rate: 1/(output_rate_hz · step_s) must be an integer.
     pub output_rate_hz: f64,
     pub integrator: Integrator,

@@ -56,7 +56,9 @@ pub fn common_step(cases: &[Case]) -> Result<(Vec<Case>, String), EnsembleError>
     let given: Vec<f64> = cases.iter().filter_map(|c| c.simulation.step_s.seconds()).collect();
     let (h, why) = if let Some(&h) = given.first() {
         if given.len() == cases.len() {
-            (h, format!("simulation.step_s = {h:e} s as given"))
+            // A step chosen earlier (this function, once) keeps its reason.
+            let why = cases[0].simulation.step_reason.clone().unwrap_or_else(|| format!("simulation.step_s = {h:e} s as given"));
+            (h, why)
         } else {
             (h, format!("simulation.step_s = {h:e} s as given (for every variant)"))
         }
@@ -80,6 +82,7 @@ pub fn common_step(cases: &[Case]) -> Result<(Vec<Case>, String), EnsembleError>
         .map(|c| {
             let mut c = c.clone();
             c.simulation.step_s = StepSize::Seconds(h);
+            c.simulation.step_reason = Some(why.clone());
             c
         })
         .collect();

@@ -160,13 +160,18 @@ pub fn divisor_at_most(interval: f64, target: f64) -> f64 {
 /// The case with its step chosen (a given step stays), and the plan.
 pub fn resolve(case: &Case) -> Result<(Case, StepPlan), super::SimError> {
     if let StepSize::Seconds(h) = case.simulation.step_s {
-        return Ok((case.clone(), given(h)));
+        let mut plan = given(h);
+        if let Some(why) = &case.simulation.step_reason {
+            plan.reason = why.clone();
+        }
+        return Ok((case.clone(), plan));
     }
     let p = Params::from_case(case)?;
     let qs = crate::quasistatic::solve_case(case, &p)?;
     let plan = plan(case, &p, &qs);
     let mut c = case.clone();
     c.simulation.step_s = StepSize::Seconds(plan.step_s);
+    c.simulation.step_reason = Some(plan.reason.clone());
     c.validate()?;
     Ok((c, plan))
 }
