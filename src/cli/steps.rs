@@ -2,6 +2,14 @@
 //! (`ballpass validate --steps`): healthy and spalled bearings, axial and
 //! radial loads, 3000–15,000 r/min, each run at fixed steps from 1 µs up
 //! to where it diverges and at its `auto` step, against a 0.25 µs reference.
+//!
+//! A spalled bearing's run is sensitive: a shift of the spall by 10⁻⁶°
+//! moves its BPFs and impact forces by about as much as a coarser step does.
+//! So each case also runs its reference perturbed (the spall, or for a
+//! healthy bearing the shaft speed by 10⁻¹⁰ relative), and a step meets a
+//! criterion when its error is within the criterion or within what that
+//! perturbation alone does: no step can be asked to agree better than the
+//! reference agrees with itself.
 
 use anyhow::Result;
 use rayon::prelude::*;
@@ -50,17 +58,40 @@ struct Row {
     case: usize,
     step_s: f64,
     auto: bool,
+    /// The reference itself, perturbed: its errors are the case's floor.
+    perturbed: bool,
     over_tau: f64,
     /// Relative errors: orbit, cage, dynamic BPF, envelope BPF, mean impact force; spacing std (points).
     errors: Option<[f64; 6]>,
+    /// What the perturbation alone does to each (absolute values).
+    floor: [f64; 6],
     wall_s: f64,
     note: String,
 }
 
 impl Row {
+    /// Within the criterion, or within the perturbed reference's own error.
     fn passes(&self) -> bool {
-        self.errors.is_some_and(|e| e[..4].iter().all(|x| !(x.abs() > BPF_TOL)) && !(e[4].abs() > IMPACT_TOL))
+        let within = |x: f64, tol: f64, floor: f64| !(x.abs() > tol.max(floor));
+        self.errors.is_some_and(|e| (0..4).all(|k| within(e[k], BPF_TOL, self.floor[k])) && within(e[4], IMPACT_TOL, self.floor[4]))
     }
+}
+
+/// The errors of run `s` against the reference `r` (BPFs of the case's family).
+fn errors(s: &Summary, r: &Summary, sets: &[&str]) -> [f64; 6] {
+    let (d, e) = bpfs(s, sets);
+    let (r_dyn, r_env) = bpfs(r, sets);
+    let env = match (e, r_env) {
+        (Some(a), Some(b)) => rel(a, b),
+        (None, None) => 0.0,
+        _ => f64::NAN,
+    };
+    let (imp, sp) = match (s.impacts.first(), r.impacts.first()) {
+        (Some(i), Some(j)) => (rel(i.mean_peak_force_n, j.mean_peak_force_n), i.spacing_std_percent - j.spacing_std_percent),
+        (None, None) => (0.0, 0.0),
+        _ => (f64::NAN, f64::NAN),
+    };
+    [rel(s.ball_orbit_speed_rad_s, r.ball_orbit_speed_rad_s), rel(s.cage_speed_rad_s, r.cage_speed_rad_s), rel(d, r_dyn), env, imp, sp]
 }
 
 /// Runs the study and prints its table (or JSON); the largest step over the
@@ -85,43 +116,40 @@ pub fn run(json_out: bool) -> Result<()> {
             let qs = crate::quasistatic::solve_case(&auto_case, &p)?;
             let plan = step::plan(&auto_case, &p, &qs);
             let tau = plan.limits.iter().map(|l| l.time_s).fold(f64::INFINITY, f64::min);
-            let reference = sim::run(&load(Some(REFERENCE))?, None)?.summary;
-            let (r_dyn, r_env) = bpfs(&reference, sets);
-            let r_imp = reference.impacts.first().map(|i| (i.mean_peak_force_n, i.spacing_std_percent));
+            let reference_case = load(Some(REFERENCE))?;
+            let reference = sim::run(&reference_case, None)?.summary;
+            let mut perturbed_case = reference_case.clone();
+            match perturbed_case.defect.first_mut() {
+                Some(d) => d.angle_deg += 1e-6,
+                None => perturbed_case.operating.shaft_rpm *= 1.0 + 1e-10,
+            }
+            let perturbed = sim::run(&perturbed_case, None)?.summary;
+            let floor = errors(&perturbed, &reference, sets).map(f64::abs);
+            let mut out = vec![Row {
+                case: ci,
+                step_s: REFERENCE,
+                auto: false,
+                perturbed: true,
+                over_tau: REFERENCE / tau,
+                errors: Some(errors(&perturbed, &reference, sets)),
+                floor,
+                wall_s: perturbed.wall_seconds,
+                note: String::new(),
+            }];
             let mut steps: Vec<(f64, bool)> = STEPS.iter().map(|&h| (h, false)).collect();
             steps.push((plan.step_s, true));
             steps.sort_by(|a, b| a.0.total_cmp(&b.0));
-            let mut out = Vec::new();
             let mut diverged = false;
             for (h, auto) in steps {
                 if diverged && !auto {
                     continue;
                 }
                 let c = if auto { auto_case.clone() } else { load(Some(h))? };
-                let mut row = Row { case: ci, step_s: h, auto, over_tau: h / tau, errors: None, wall_s: 0.0, note: String::new() };
+                let mut row = Row { case: ci, step_s: h, auto, perturbed: false, over_tau: h / tau, errors: None, floor, wall_s: 0.0, note: String::new() };
                 match sim::run(&c, None) {
                     Ok(o) => {
-                        let s = o.summary;
-                        let (d, e) = bpfs(&s, sets);
-                        let env = match (e, r_env) {
-                            (Some(a), Some(b)) => rel(a, b),
-                            (None, None) => 0.0,
-                            _ => f64::NAN,
-                        };
-                        let (imp, sp) = match (s.impacts.first(), r_imp) {
-                            (Some(i), Some((f, sd))) => (rel(i.mean_peak_force_n, f), i.spacing_std_percent - sd),
-                            (None, None) => (0.0, 0.0),
-                            _ => (f64::NAN, f64::NAN),
-                        };
-                        row.errors = Some([
-                            rel(s.ball_orbit_speed_rad_s, reference.ball_orbit_speed_rad_s),
-                            rel(s.cage_speed_rad_s, reference.cage_speed_rad_s),
-                            rel(d, r_dyn),
-                            env,
-                            imp,
-                            sp,
-                        ]);
-                        row.wall_s = s.wall_seconds;
+                        row.errors = Some(errors(&o.summary, &reference, sets));
+                        row.wall_s = o.summary.wall_seconds;
                     }
                     Err(e) => {
                         diverged = true;
@@ -130,6 +158,8 @@ pub fn run(json_out: bool) -> Result<()> {
                 }
                 out.push(row);
             }
+            let ok = out.iter().filter(|r| !r.perturbed).take_while(|r| r.passes()).last().map_or(0.0, |r| r.over_tau);
+            eprintln!("steps: {} done (steps up to h/τ = {ok:.2} meet the criteria)", CASES[ci].0);
             Ok(out)
         })
         .collect::<Result<_>>()?;
@@ -137,7 +167,7 @@ pub fn run(json_out: bool) -> Result<()> {
     let mut factor = f64::INFINITY;
     for case in &rows {
         let mut best = 0.0;
-        for r in case {
+        for r in case.iter().filter(|r| !r.perturbed) {
             if !r.passes() {
                 break;
             }
@@ -145,33 +175,47 @@ pub fn run(json_out: bool) -> Result<()> {
         }
         factor = factor.min(best);
     }
+    // The criterion that matters: each case's own auto step meets it.
+    let missed: Vec<&str> = rows.iter().flatten().filter(|r| r.auto && !r.passes()).map(|r| CASES[r.case].0).collect();
+    let verdict = || -> Result<()> {
+        if missed.is_empty() {
+            Ok(())
+        } else {
+            anyhow::bail!("the auto step misses the study's criteria in {} of {} cases: {}", missed.len(), CASES.len(), missed.join("; "))
+        }
+    };
     if json_out {
         let list: Vec<_> = rows
             .iter()
             .flatten()
             .map(|r| {
                 let e = r.errors.unwrap_or([f64::NAN; 6]);
-                json!({"case": CASES[r.case].0, "step_s": r.step_s, "auto": r.auto, "step_over_tau": r.over_tau,
+                json!({"case": CASES[r.case].0, "step_s": r.step_s, "auto": r.auto, "perturbed_reference": r.perturbed, "step_over_tau": r.over_tau,
                     "orbit_rel": e[0], "cage_rel": e[1], "bpf_dynamic_rel": e[2], "bpf_envelope_rel": e[3],
                     "impact_force_rel": e[4], "spacing_std_points": e[5], "wall_s": r.wall_s, "passes": r.passes(), "note": r.note})
             })
             .collect();
-        println!("{}", serde_json::to_string_pretty(&json!({"rows": list, "largest_step_over_tau": factor, "safety_factor": step::SAFETY_FACTOR}))?);
-        return Ok(());
+        println!("{}", serde_json::to_string_pretty(&json!({"rows": list, "largest_step_over_tau": factor, "safety_factor": step::SAFETY_FACTOR, "auto_misses": missed}))?);
+        return verdict();
     }
     println!("| case | step [µs] | h/τ | orbit | cage | BPF dyn. | BPF env. | impact force | spacing std [pts] | wall [s] | ok |");
     println!("|---|---|---|---|---|---|---|---|---|---|---|");
     for r in rows.iter().flatten() {
-        let h = format!("{:.3}{}", r.step_s * 1e6, if r.auto { " (auto)" } else { "" });
+        let h = format!("{:.3}{}", r.step_s * 1e6, if r.auto { " (auto)" } else if r.perturbed { " (reference, perturbed)" } else { "" });
         match r.errors {
             Some(e) => println!(
                 "| {} | {h} | {:.2} | {:.1e} | {:.1e} | {:.1e} | {:.1e} | {:+.2} % | {:+.3} | {:.1} | {} |",
-                CASES[r.case].0, r.over_tau, e[0], e[1], e[2], e[3], e[4] * 100.0, e[5], r.wall_s, if r.passes() { "yes" } else { "no" }
+                CASES[r.case].0, r.over_tau, e[0], e[1], e[2], e[3], e[4] * 100.0, e[5], r.wall_s, if r.perturbed { "floor" } else if r.passes() { "yes" } else { "no" }
             ),
             None => println!("| {} | {h} | {:.2} | diverged: {} | | | | | | | no |", CASES[r.case].0, r.over_tau, r.note),
         }
     }
     println!();
-    println!("largest step / smallest limiting time τ meeting |BPF| ≤ {BPF_TOL:e} and |impact force| ≤ {} % in every case: {factor:.3} (safety factor in use: {})", IMPACT_TOL * 100.0, step::SAFETY_FACTOR);
-    Ok(())
+    println!(
+        "largest step / smallest limiting time τ up to which every step meets |BPF| ≤ {BPF_TOL:e} and |impact force| ≤ {} % \
+         (or the perturbed reference's own error, the 'floor' rows) in every case: {factor:.3} (safety factor in use: {})",
+        IMPACT_TOL * 100.0,
+        step::SAFETY_FACTOR
+    );
+    verdict()
 }
