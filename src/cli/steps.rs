@@ -72,7 +72,10 @@ struct Row {
 impl Row {
     /// Within the criterion, or within the perturbed reference's own error.
     fn passes(&self) -> bool {
-        let within = |x: f64, tol: f64, floor: f64| !(x.abs() > tol.max(floor));
+        // A floor that is NaN: the perturbed reference itself lost or gained
+        // the statistic (a spall that strikes a few times per record), which
+        // then says nothing about the step.
+        let within = |x: f64, tol: f64, floor: f64| floor.is_nan() || x.abs() <= tol.max(floor);
         self.errors.is_some_and(|e| (0..4).all(|k| within(e[k], BPF_TOL, self.floor[k])) && within(e[4], IMPACT_TOL, self.floor[4]))
     }
 }
@@ -177,6 +180,7 @@ pub fn run(json_out: bool) -> Result<()> {
     }
     // The criterion that matters: each case's own auto step meets it.
     let missed: Vec<&str> = rows.iter().flatten().filter(|r| r.auto && !r.passes()).map(|r| CASES[r.case].0).collect();
+    let one_us = rows.iter().flatten().filter(|r| !r.perturbed && !r.auto && r.step_s == STEPS[0] && r.passes()).count();
     let verdict = || -> Result<()> {
         if missed.is_empty() {
             Ok(())
@@ -195,7 +199,7 @@ pub fn run(json_out: bool) -> Result<()> {
                     "impact_force_rel": e[4], "spacing_std_points": e[5], "wall_s": r.wall_s, "passes": r.passes(), "note": r.note})
             })
             .collect();
-        println!("{}", serde_json::to_string_pretty(&json!({"rows": list, "largest_step_over_tau": factor, "safety_factor": step::SAFETY_FACTOR, "auto_misses": missed}))?);
+        println!("{}", serde_json::to_string_pretty(&json!({"rows": list, "largest_step_over_tau": factor, "safety_factor": step::SAFETY_FACTOR, "auto_misses": missed, "one_microsecond_passes": one_us}))?);
         return verdict();
     }
     println!("| case | step [µs] | h/τ | orbit | cage | BPF dyn. | BPF env. | impact force | spacing std [pts] | wall [s] | ok |");
@@ -217,5 +221,36 @@ pub fn run(json_out: bool) -> Result<()> {
         IMPACT_TOL * 100.0,
         step::SAFETY_FACTOR
     );
+    println!(
+        "the auto step meets the criteria in {} of {} cases, the {} µs step in {one_us}",
+        CASES.len() - missed.len(),
+        CASES.len(),
+        STEPS[0] * 1e6
+    );
     verdict()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn row(errors: [f64; 6], floor: [f64; 6]) -> Row {
+        Row { case: 0, step_s: 1e-6, auto: true, perturbed: false, over_tau: 0.5, errors: Some(errors), floor, wall_s: 0.0, note: String::new() }
+    }
+
+    #[test]
+    fn a_step_passes_within_the_criteria_or_the_perturbed_references_own_error() {
+        let z = [0.0; 6];
+        assert!(row([5e-6, 0.0, 5e-6, 5e-6, 0.01, 0.0], z).passes());
+        assert!(!row([2e-5, 0.0, 0.0, 0.0, 0.0, 0.0], z).passes(), "orbit beyond 1e-5");
+        assert!(!row([0.0, 0.0, 0.0, 0.0, 0.03, 0.0], z).passes(), "impact force beyond 2 %");
+        // The reference moves 3e-5 under a 1e-6° shift of its spall: 2e-5 is within that.
+        assert!(row([2e-5, 0.0, 0.0, 0.0, 0.0, 0.0], [3e-5, 0.0, 0.0, 0.0, 0.0, 0.0]).passes());
+        // A statistic the step lost while the perturbed reference kept it.
+        assert!(!row([0.0, 0.0, 0.0, 0.0, f64::NAN, 0.0], z).passes());
+        // One the perturbed reference lost itself says nothing about the step.
+        assert!(row([0.0, 0.0, 0.0, 0.0, 0.4, 0.0], [0.0, 0.0, 0.0, 0.0, f64::NAN, 0.0]).passes());
+        // A diverged step never passes.
+        assert!(!Row { errors: None, ..row(z, z) }.passes());
+    }
 }
