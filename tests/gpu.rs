@@ -120,8 +120,16 @@ fn every_branch_agrees_with_cpu_f64() {
         worst.push((name, t, l));
     }
     for (name, t, l) in worst {
-        // Smooth traction is the exception, not yet explained: its gap grows with the record
-        // (1.9·10⁻⁵ over 20 ms, 1.9·10⁻⁴ over 60 ms) where every other branch's shrinks.
+        // Smooth traction is the exception. Its gap is the f32 rounding of each ball's lead over
+        // its pocket, δ = θ − φ_c − jΔ, formed at every RK4 stage from two wrapped angles near ±π
+        // (an ulp of 2.4·10⁻⁷ rad, 8 nm at the pitch radius): the pocket contact feels it as
+        // noise, the balls rattle in their pockets (orbit-speed spread 0.07 rad/s against
+        // 9·10⁻⁴ in f64) and, with smooth traction's balls still creeping towards their orbit
+        // speed (f64: 691.65 rad/s over 20 ms, 692.11 over 60, 692.24 over 100), the mean moves
+        // by 2·10⁻⁴ over 60 ms. The f32 twin shows the same 2.06·10⁻⁴ (the curve itself evaluated
+        // in f64 there: 2.02·10⁻⁴), and the f64 reference reproduces it with only θ rounded to
+        // f32 where forces are evaluated (1.5·10⁻⁴) or only δ formed from f32 θ and φ_c
+        // (2.0·10⁻⁴); every other variable rounded alone moves it by under 10⁻⁶.
         let bound = if *name == "smooth traction" { 5e-4 } else { 5e-5 };
         assert!(t < bound, "{name}: orbit speed or dynamic BPF {t:e} relative from the f64 reference");
         assert!(l < 1e-3, "{name}: cage speed or contact angle {l:e} relative from the f64 reference");
