@@ -189,3 +189,23 @@ fn variant_7_draws_the_same_alone_within_a_batch_in_any_design_size_and_shard() 
     assert!(one.iter().any(|(h, v)| h == "diverged" && v == "false"), "{one:?}");
     assert_eq!(one, five, "variant 7 alone and within a chunk of 5");
 }
+
+#[test]
+fn a_variant_refused_inside_a_chunk_is_named_by_its_study_index() {
+    // 40 strips are more than the kernels hold: variant 1 is refused at preparation, alone in its chunk.
+    let tmp = tempfile::tempdir().unwrap();
+    let study = tmp.path().join("strips.toml");
+    std::fs::write(
+        &study,
+        "[study]\npreset = \"niu2015\"\nsamples = 1\nseed = 1\nname = \"strips\"\n[overrides]\n\
+         \"simulation.settle_s\" = 0.0003\n\"simulation.duration_s\" = 0.001\n\"simulation.output_rate_hz\" = 100000\n\
+         [[sweep]]\nkey = \"traction.strips\"\nvalues = [11, 40]\n",
+    )
+    .unwrap();
+    let out = tmp.path().join("out");
+    ok(&["study", study.to_str().unwrap(), "--out", out.to_str().unwrap(), "--chunk", "1", "--backend", "cpu-f32", "--quiet"]);
+    let table = results(&out);
+    let refused: Vec<&str> = table.lines().filter(|l| l.contains("exceeds")).collect();
+    assert_eq!(refused.len(), 1, "{table}");
+    assert!(refused[0].contains("variant 1: ") && refused[0].contains("traction.strips = 40"), "not named by its study index: {}", refused[0]);
+}

@@ -109,7 +109,7 @@ pub fn run(path: &Path, opts: &Options, progress: &mut dyn FnMut(&Progress)) -> 
             shown = shown.max(ran as f64 + done.min(r.len() as f64));
             progress(&Progress { simulations_done: shown, simulations: of_run, chunks_done: i, chunks: todo.len() });
         };
-        let results = ensemble::run_ensemble(&cases, &mut sel, None, &mut within, &mut |_| {}).map_err(|e| DatasetError::Invalid(e.to_string()))?;
+        let results = ensemble::run_ensemble_from(&cases, r.start, &mut sel, None, &mut within, &mut |_| {}).map_err(|e| DatasetError::Invalid(e.to_string()))?;
         let seg = b.spec.segment_samples;
         let mut rows = Vec::new();
         let mut data: Vec<f32> = Vec::new();

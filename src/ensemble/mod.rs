@@ -127,6 +127,20 @@ pub fn run_ensemble(
     progress: &mut dyn FnMut(&Progress),
     done: &mut dyn FnMut(&[VariantResult]),
 ) -> Result<Vec<VariantResult>, EnsembleError> {
+    run_ensemble_from(cases, 0, sel, chunk, progress, done)
+}
+
+/// [`run_ensemble`] for cases that are part of a larger set (a study's or
+/// a data set's chunk) starting at index `base`: results and messages name
+/// each variant by its index in that set.
+pub fn run_ensemble_from(
+    cases: &[Case],
+    base: usize,
+    sel: &mut Selection,
+    chunk: Option<usize>,
+    progress: &mut dyn FnMut(&Progress),
+    done: &mut dyn FnMut(&[VariantResult]),
+) -> Result<Vec<VariantResult>, EnsembleError> {
     let (resolved, why) = common_step(cases)?;
     let cases = &resolved[..];
     let mut plan = common_plan(cases)?;
@@ -146,7 +160,7 @@ pub fn run_ensemble(
                 let rs: Vec<VariantResult> = part
                     .par_iter()
                     .enumerate()
-                    .map(|(i, c)| reference_result(k * size + i, c, &adapter))
+                    .map(|(i, c)| reference_result(base + k * size + i, c, &adapter))
                     .collect();
                 done(&rs);
                 results.extend(rs);
@@ -161,7 +175,7 @@ pub fn run_ensemble(
     std::thread::scope(|scope| -> Result<(), EnsembleError> {
         let mut analysing: Option<std::thread::ScopedJoinHandle<Vec<VariantResult>>> = None;
         for (k, part) in cases.chunks(size).enumerate() {
-            let first = k * size;
+            let first = base + k * size;
             let mut variants = Vec::with_capacity(part.len());
             let mut failed = Vec::new();
             for (i, c) in part.iter().enumerate() {

@@ -149,15 +149,9 @@ pub fn run(study_file: &Path, opts: &Options, progress: &mut dyn FnMut(usize, us
         let range = chunks_store.range(c, n);
         let part: Vec<_> = cases[range.clone()].iter().map(|(c, _)| c.clone()).collect();
         progress(done, todo.len(), &format!("chunk {c} (variants {}–{})", range.start, range.end - 1));
-        let results = ensemble::run_ensemble(&part, &mut sel, None, &mut |_| {}, &mut |_| {}).map_err(|e| StudyError::Invalid(e.to_string()))?;
-        let rows: Vec<Value> = results
-            .iter()
-            .map(|r| {
-                let mut r = r.clone();
-                r.index += range.start;
-                row(&design, &r, &cases[r.index].1, &cases[r.index].0)
-            })
-            .collect();
+        // Indexed from the chunk's start, so that a refused or diverged variant is named by its study index.
+        let results = ensemble::run_ensemble_from(&part, range.start, &mut sel, None, &mut |_| {}, &mut |_| {}).map_err(|e| StudyError::Invalid(e.to_string()))?;
+        let rows: Vec<Value> = results.iter().map(|r| row(&design, r, &cases[r.index].1, &cases[r.index].0)).collect();
         let mut body = Map::new();
         body.insert("variants".into(), json!([range.start, range.end]));
         body.insert("rows".into(), Value::Array(rows));
