@@ -81,10 +81,11 @@ pub struct EnvelopeConfig {
     pub false_alarm: f64,
     /// A family must score at least this much to be the diagnosis.
     pub min_score: f64,
-    /// A second family, beside the strongest, must score at least this much:
-    /// the lines a fault leaves unexplained (smeared harmonics, far
-    /// sidebands) score higher than noise alone, so a second fault needs
-    /// more evidence than the first.
+    /// A second family, beside the strongest, must score at least this much.
+    /// It is looked for in the SES without the first's whole pattern
+    /// (harmonics, far modulation orders and skirts, [`super::notch`]); on
+    /// one-fault calibration records no other family then scores at all
+    /// (98 % quantile 0), so the default is the first family's threshold.
     pub min_second_score: f64,
     /// Narrowest band the kurtogram may choose; default: wide enough for the
     /// highest fundamental's first two harmonics and shaft sidebands.
@@ -103,7 +104,7 @@ impl Default for EnvelopeConfig {
             sidebands: 2,
             false_alarm: 1e-3,
             min_score: 6.0,
-            min_second_score: 28.0,
+            min_second_score: 6.0,
             min_band_hz: None,
             strongest_lines: 10,
         }

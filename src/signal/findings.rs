@@ -18,7 +18,7 @@ pub(super) fn locate(view: &SesView, f: &FaultFrequencies, search: &Search, s: &
         Some(l) if l.significant() => (l.freq_hz, 2),
         _ => (search.ftf.expected_hz, 2 + (0.05 * search.ftf.expected_hz / view.df).ceil() as usize),
     };
-    let locate_all = |taken: Option<&Family>, scratch: &mut LocatorScratch| {
+    let locate_all = |view: &SesView, taken: Option<&Family>, scratch: &mut LocatorScratch| {
         let mut families = vec![
             view.family(Fault::Outer, &search.bpfo, None, taken, s, scratch),
             view.family(Fault::Inner, &search.bpfi, Some(("shaft", f.shaft_hz, 2)), taken, s, scratch),
@@ -29,7 +29,7 @@ pub(super) fn locate(view: &SesView, f: &FaultFrequencies, search: &Search, s: &
         }
         families
     };
-    let mut families = locate_all(None, scratch);
+    let mut families = locate_all(view, None, scratch);
     diagnosis::resolve(&mut families, view.df);
     // A second fault: with the strongest family accepted and kept as it is,
     // the others are located again among the lines it does not explain (its
@@ -37,7 +37,14 @@ pub(super) fn locate(view: &SesView, f: &FaultFrequencies, search: &Search, s: &
     // lines then go unseen), each gives up the lines on the first's pattern
     // that it still measured, and they are resolved among themselves.
     if let Some(first) = families.iter().filter(|fam| fam.score >= s.min_score).max_by(|a, b| a.score.total_cmp(&b.score)).cloned() {
-        let mut others: Vec<Family> = locate_all(Some(&first), scratch).into_iter().filter(|fam| fam.fault != first.fault).collect();
+        // They are located in the SES without the first's whole pattern
+        // (its skirts, far orders and harmonics beyond those measured: the
+        // lines a fault leaves unexplained, which other combs took for
+        // theirs), against that spectrum's own floors.
+        let notched = super::notch::without_family(view, &first, scratch);
+        let rest = SesView { power: &notched, ..*view };
+        scratch.reset();
+        let mut others: Vec<Family> = locate_all(&rest, Some(&first), scratch).into_iter().filter(|fam| fam.fault != first.fault).collect();
         for fam in others.iter_mut() {
             diagnosis::claim(&first, fam, view.df);
         }

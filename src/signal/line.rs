@@ -132,7 +132,7 @@ impl<'a> SesView<'a> {
 
     /// As [`SesView::floor`], leaving out at least ±`excl` bins (a broad
     /// line's own), from a neighbourhood at least three times as wide.
-    fn floor_excluding(&self, k: usize, excl: usize, scratch: &mut LocatorScratch) -> f64 {
+    pub(super) fn floor_excluding(&self, k: usize, excl: usize, scratch: &mut LocatorScratch) -> f64 {
         // The floor varies slowly: medians are taken on a grid a 64th of
         // the neighbourhood wide and cached for the signal, since the search
         // asks for the floor near the same bins many times.

@@ -9,7 +9,8 @@
 //! [`findings`] (fault-frequency location and diagnosis, into the report):
 //! [`line`] (one line's floor, sub-bin frequency and significance),
 //! [`tracker`] (its mean frequency by phase tracking), [`locate`] (each
-//! fault's family of lines), [`diagnosis`] (which families are present);
+//! fault's family of lines), [`diagnosis`] (which families are present),
+//! [`notch`] (the SES without an accepted family, for a second one);
 //! [`input`] (CSV, .npy, WAV), [`synth`] (test signals with known truth),
 //! [`plot`] (SES plots).
 
@@ -22,6 +23,7 @@ pub mod input;
 pub mod kurtogram;
 pub mod line;
 pub mod locate;
+pub mod notch;
 pub mod plot;
 pub mod report;
 pub mod resample;
