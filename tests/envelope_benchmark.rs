@@ -36,7 +36,7 @@ fn count(default: usize) -> usize {
 /// The figures the default suite holds the analysis to on its subset (the
 /// full benchmark's report is in docs/envelope.md).
 const SUBSET_RECORDS: usize = 320;
-const SUBSET_MIN_ACCURACY: f64 = 0.55;
+const SUBSET_MIN_ACCURACY: f64 = 0.70;
 const MAX_FALSE_ALARM: f64 = 0.02;
 
 #[test]
