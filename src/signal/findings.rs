@@ -18,18 +18,25 @@ pub(super) fn locate(view: &SesView, f: &FaultFrequencies, search: &Search, s: &
         Some(l) if l.significant() => (l.freq_hz, 2),
         _ => (search.ftf.expected_hz, 2 + (0.05 * search.ftf.expected_hz / view.df).ceil() as usize),
     };
-    let locate_all = |view: &SesView, taken: Option<&Family>, scratch: &mut LocatorScratch| {
-        let mut families = vec![
-            view.family(Fault::Outer, &search.bpfo, None, taken, s, scratch),
-            view.family(Fault::Inner, &search.bpfi, Some(("shaft", f.shaft_hz, 2)), taken, s, scratch),
-            view.family(Fault::Ball, &search.bsf, Some(("FTF", ftf_hz, ftf_r)), taken, s, scratch),
-        ];
-        if search.source == SearchSource::Kinematic {
-            diagnosis::mark_shaft_harmonics(&mut families, f.shaft_hz, view.df);
-        }
-        families
-    };
-    let mut families = locate_all(view, None, scratch);
+    let targets = [
+        (Fault::Outer, &search.bpfo, None),
+        (Fault::Inner, &search.bpfi, Some(("shaft", f.shaft_hz, 2))),
+        (Fault::Ball, &search.bsf, Some(("FTF", ftf_hz, ftf_r))),
+    ];
+    let kinematic = search.source == SearchSource::Kinematic;
+    let mut terms = std::mem::take(&mut scratch.comb_terms);
+    let mut choices = [None; 3];
+    let mut families: Vec<Family> = (0..3)
+        .map(|i| {
+            let (fault, window, modulation) = targets[i];
+            let (fam, choice) = view.family(fault, window, modulation, s, scratch, &mut terms[i]);
+            choices[i] = choice;
+            fam
+        })
+        .collect();
+    if kinematic {
+        diagnosis::mark_shaft_harmonics(&mut families, f.shaft_hz, view.df);
+    }
     diagnosis::resolve(&mut families, view.df);
     // A second fault: with the strongest family accepted and kept as it is,
     // the others are located again among the lines it does not explain (its
@@ -40,11 +47,23 @@ pub(super) fn locate(view: &SesView, f: &FaultFrequencies, search: &Search, s: &
         // They are located in the SES without the first's whole pattern
         // (its skirts, far orders and harmonics beyond those measured: the
         // lines a fault leaves unexplained, which other combs took for
-        // theirs), against that spectrum's own floors.
+        // theirs), against that spectrum's own floors: a search of its own,
+        // whose comb terms are not the first search's.
         let notched = super::notch::without_family(view, &first, scratch);
         let rest = SesView { power: &notched, ..*view };
         scratch.reset();
-        let mut others: Vec<Family> = locate_all(&rest, Some(&first), scratch).into_iter().filter(|fam| fam.fault != first.fault).collect();
+        let mut rest_terms = Vec::new();
+        let mut others: Vec<Family> = (0..3)
+            .filter(|&i| targets[i].0 != first.fault)
+            .map(|i| {
+                let (fault, window, modulation) = targets[i];
+                let (mut fam, _) = rest.family(fault, window, modulation, s, scratch, &mut rest_terms);
+                if kinematic {
+                    diagnosis::mark_shaft_harmonics(std::slice::from_mut(&mut fam), f.shaft_hz, view.df);
+                }
+                fam
+            })
+            .collect();
         for fam in others.iter_mut() {
             diagnosis::claim(&first, fam, view.df);
         }
@@ -55,6 +74,7 @@ pub(super) fn locate(view: &SesView, f: &FaultFrequencies, search: &Search, s: &
             }
         }
     }
+    scratch.comb_terms = terms;
     let (diagnosis, detected, evidence) = diagnosis::diagnose(&families, s.min_score, s.min_second_score);
 
     for fam in &families {
