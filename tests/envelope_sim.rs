@@ -168,7 +168,7 @@ fn run_all(sims: Vec<Sim>) {
 }
 
 #[test]
-#[ignore = "a validation (9 min on 2 cores): 21 of 35 simulated cases right today — extra families beside the true one, ball spalls' lines and inner spalls called ball; run it with --ignored"]
+#[ignore = "a validation (about 1–2 min on 2 shared cores): 30 of 37 simulated cases right today — two ball spalls' lines off the dynamic one (9000, 15,000 r/min), four spalls called none (500 N axial load, 0.2 mm wide spalls), an inner spall called ball; run it with --ignored"]
 fn simulated_defects_are_diagnosed_and_located_within_0_1_percent() {
     let mut sims = default_ensemble();
     for rpm in [3000.0, 9000.0, 15000.0] {
