@@ -37,28 +37,31 @@ pub(super) fn locate(view: &SesView, f: &FaultFrequencies, search: &Search, s: &
     if kinematic {
         diagnosis::mark_shaft_harmonics(&mut families, f.shaft_hz, view.df);
     }
-    let as_located = families.clone();
     diagnosis::resolve(&mut families, view.df);
     // A second fault: with the strongest family accepted and kept as it is,
     // the others are located again among the lines it does not explain (its
     // comb can capture another family's candidate fundamental, whose own
     // lines then go unseen), each gives up the lines on the first's pattern
-    // that it still measured, and they are resolved among themselves. A
-    // family whose defining line stays the same is the one located first.
+    // that it still measured, and they are resolved among themselves.
     if let Some(first) = families.iter().filter(|fam| fam.score >= s.min_score).max_by(|a, b| a.score.total_cmp(&b.score)).cloned() {
+        // They are located in the SES without the first's whole pattern
+        // (its skirts, far orders and harmonics beyond those measured: the
+        // lines a fault leaves unexplained, which other combs took for
+        // theirs), against that spectrum's own floors: a search of its own,
+        // whose comb terms are not the first search's.
+        let notched = super::notch::without_family(view, &first, scratch);
+        let rest = SesView { power: &notched, ..*view };
+        scratch.reset();
+        let mut rest_terms = Vec::new();
         let mut others: Vec<Family> = (0..3)
             .filter(|&i| targets[i].0 != first.fault)
             .map(|i| {
                 let (fault, window, modulation) = targets[i];
-                match view.family_beside(fault, window, modulation, &first, (choices[i], &terms[i]), s, scratch) {
-                    Some(mut fam) => {
-                        if kinematic {
-                            diagnosis::mark_shaft_harmonics(std::slice::from_mut(&mut fam), f.shaft_hz, view.df);
-                        }
-                        fam
-                    }
-                    None => as_located[i].clone(),
+                let (mut fam, _) = rest.family(fault, window, modulation, s, scratch, &mut rest_terms);
+                if kinematic {
+                    diagnosis::mark_shaft_harmonics(std::slice::from_mut(&mut fam), f.shaft_hz, view.df);
                 }
+                fam
             })
             .collect();
         for fam in others.iter_mut() {

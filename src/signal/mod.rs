@@ -10,7 +10,8 @@
 //! [`line`] (one line's floor, sub-bin frequency and significance),
 //! [`rangemax`] (the strongest bin of a window in O(1)),
 //! [`tracker`] (its mean frequency by phase tracking), [`locate`] (each
-//! fault's family of lines), [`diagnosis`] (which families are present);
+//! fault's family of lines), [`diagnosis`] (which families are present),
+//! [`notch`] (the SES without an accepted family, for a second one);
 //! [`input`] (CSV, .npy, WAV), [`synth`] (test signals with known truth),
 //! [`plot`] (SES plots).
 
@@ -23,6 +24,7 @@ pub mod input;
 pub mod kurtogram;
 pub mod line;
 pub mod locate;
+pub mod notch;
 pub mod plot;
 pub mod rangemax;
 pub mod report;
