@@ -9,7 +9,7 @@
 //! consistent harmonics are combined with the fundamental, weighted by the
 //! inverse of their predicted variance.
 
-use super::diagnosis::{explains_hz, Fault};
+use super::diagnosis::Fault;
 use super::line::{Line, LocatorScratch, SesView};
 use super::search::Window;
 
@@ -82,11 +82,6 @@ impl Family {
     }
 }
 
-/// Modulation orders of an accepted family whose lines are kept from the
-/// search for another: a narrow load zone modulates an inner-race train
-/// into a comb of many shaft orders, among which another family's comb
-/// would find lines.
-const TAKEN_ORDERS: i32 = 12;
 
 /// Significant harmonics a family needs.
 const MIN_HARMONICS: usize = 2;
@@ -94,12 +89,6 @@ const MIN_HARMONICS: usize = 2;
 /// Bins either side of a comb harmonic's centre searched for its line (±0.2 %).
 fn comb_radius(centre: f64, df: f64) -> usize {
     1 + (0.002 * centre / df).ceil() as usize
-}
-
-/// A family search's comb terms: computed (and kept), or those kept.
-enum Terms<'t> {
-    Fill(&'t mut Vec<f64>),
-    Reuse(&'t [f64]),
 }
 
 impl<'a> SesView<'a> {
@@ -130,22 +119,16 @@ impl<'a> SesView<'a> {
     /// ±`modulation_hz`. A carrier beats its own sidebands here: their
     /// harmonics are higher-order sidebands, and only the carrier has strong
     /// lines on both sides.
-    fn comb(&self, f0: f64, count: usize, modulation_hz: Option<f64>, taken: Option<&Family>, terms: &[f64]) -> f64 {
-        let db_at = |centre: f64, term: f64| {
-            // A line of a family already accepted is no evidence for another.
-            if taken.is_some_and(|t| explains_hz(t, centre, (comb_radius(centre, self.df) as f64 + 0.5) * self.df + 5e-4 * centre, TAKEN_ORDERS)) {
-                return Some(0.0);
-            }
-            (!term.is_nan()).then_some(term)
-        };
+    fn comb(&self, f0: f64, count: usize, modulation_hz: Option<f64>, terms: &[f64]) -> f64 {
+        let db_at = |term: f64| (!term.is_nan()).then_some(term);
         let mut total = 0.0;
         for h in 1..=count {
-            let Some(db) = db_at(h as f64 * f0, terms[h - 1]) else { break };
+            let Some(db) = db_at(terms[h - 1]) else { break };
             total += db;
         }
-        if let Some(fm) = modulation_hz.filter(|&fm| fm > 0.0 && f0 > fm) {
-            let lower = db_at(f0 - fm, terms[count]).unwrap_or(0.0);
-            let upper = db_at(f0 + fm, terms[count + 1]).unwrap_or(0.0);
+        if modulation_hz.is_some_and(|fm| fm > 0.0 && f0 > fm) {
+            let lower = db_at(terms[count]).unwrap_or(0.0);
+            let upper = db_at(terms[count + 1]).unwrap_or(0.0);
             total += lower.min(upper);
         }
         total
@@ -164,10 +147,9 @@ impl<'a> SesView<'a> {
     }
 
     /// Locates one family (outer, inner or ball) whose fundamental lies in
-    /// `window`. `terms` receives every candidate's comb terms, and the
-    /// defining line chosen (order, bin) is returned with the family: the
-    /// search beside an accepted family ([`SesView::family_beside`]) starts
-    /// from both.
+    /// `window`. `terms` receives every candidate's comb terms (kept to
+    /// reuse the buffer), and the defining line chosen (order, bin) is
+    /// returned with the family.
     pub fn family(
         &self,
         fault: Fault,
@@ -178,34 +160,14 @@ impl<'a> SesView<'a> {
         terms: &mut Vec<f64>,
     ) -> (Family, Option<(usize, usize)>) {
         terms.clear();
-        let choice = self.choose(fault, window, modulation.map(|m| m.1), None, Terms::Fill(terms), scratch);
+        let choice = self.choose(fault, window, modulation.map(|m| m.1), terms, scratch);
         (self.measure_family(fault, window, modulation, choice, s, scratch), choice)
-    }
-
-    /// Locates the family again with the lines of the accepted family
-    /// `taken` left out of its candidates (a second fault is looked for
-    /// beside the first), from the first search's `terms` and choice.
-    /// `None`: the same defining line as the first search, hence the same
-    /// family (nothing after the choice depends on `taken`).
-    #[allow(clippy::too_many_arguments)]
-    pub fn family_beside(
-        &self,
-        fault: Fault,
-        window: &Window,
-        modulation: Option<(&'static str, f64, usize)>,
-        taken: &Family,
-        first: (Option<(usize, usize)>, &[f64]),
-        s: &LocatorSettings,
-        scratch: &mut LocatorScratch,
-    ) -> Option<Family> {
-        let choice = self.choose(fault, window, modulation.map(|m| m.1), Some(taken), Terms::Reuse(first.1), scratch);
-        (choice != first.0).then(|| self.measure_family(fault, window, modulation, choice, s, scratch))
     }
 
     /// The defining line (order, bin) of the family in `window`: the
     /// fundamental with the best comb, then its fundamental's or second
     /// harmonic's bin.
-    fn choose(&self, fault: Fault, window: &Window, f_mod: Option<f64>, taken: Option<&Family>, terms: Terms, scratch: &mut LocatorScratch) -> Option<(usize, usize)> {
+    fn choose(&self, fault: Fault, window: &Window, f_mod: Option<f64>, terms: &mut Vec<f64>, scratch: &mut LocatorScratch) -> Option<(usize, usize)> {
         // The comb of every candidate fundamental in the window (half-bin
         // steps), so that a train whose fundamental is buried but whose
         // harmonics show is found, and a sideband stronger than its carrier,
@@ -214,27 +176,13 @@ impl<'a> SesView<'a> {
         let (lo, _, steps) = self.candidates(window)?;
         let step = 0.5 * self.df;
         let stride = comb_harmonics + 2;
-        let mut fresh = Vec::new();
-        let values: &[f64] = match terms {
-            Terms::Fill(v) => {
-                for i in 0..=steps {
-                    self.comb_terms(lo + i as f64 * step, comb_harmonics, f_mod, scratch, v);
-                }
-                v
-            }
-            Terms::Reuse(v) if v.len() == (steps + 1) * stride => v,
-            // Terms of another window (never from `family`): computed here.
-            Terms::Reuse(_) => {
-                for i in 0..=steps {
-                    self.comb_terms(lo + i as f64 * step, comb_harmonics, f_mod, scratch, &mut fresh);
-                }
-                &fresh
-            }
-        };
+        for i in 0..=steps {
+            self.comb_terms(lo + i as f64 * step, comb_harmonics, f_mod, scratch, terms);
+        }
         let mut best: Option<(f64, f64)> = None;
-        for (i, t) in values.chunks_exact(stride).enumerate() {
+        for (i, t) in terms.chunks_exact(stride).enumerate() {
             let f0 = lo + i as f64 * step;
-            let c = self.comb(f0, comb_harmonics, f_mod, taken, t);
+            let c = self.comb(f0, comb_harmonics, f_mod, t);
             if best.is_none_or(|b| c > b.0) {
                 best = Some((c, f0));
             }
@@ -245,10 +193,6 @@ impl<'a> SesView<'a> {
         let mut defining: Option<(usize, usize, f64)> = None; // (order, bin, P/floor)
         for order in [1usize, 2] {
             let r = 1 + (0.5 * order as f64).ceil() as usize;
-            let centre = order as f64 * coarse;
-            if taken.is_some_and(|t| explains_hz(t, centre, (r as f64 + 0.5) * self.df + 5e-4 * centre, TAKEN_ORDERS)) {
-                continue;
-            }
             if let Some(k) = self.best_near(order as f64 * coarse, r, scratch) {
                 let v = self.power[k] / self.floor(k, scratch);
                 if defining.is_none_or(|d| v > d.2) {
