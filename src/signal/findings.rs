@@ -24,16 +24,9 @@ pub(super) fn locate(view: &SesView, f: &FaultFrequencies, search: &Search, s: &
         (Fault::Ball, &search.bsf, Some(("FTF", ftf_hz, ftf_r))),
     ];
     let kinematic = search.source == SearchSource::Kinematic;
+    // The comb-term buffer leaves the scratch while the searches borrow both.
     let mut terms = std::mem::take(&mut scratch.comb_terms);
-    let mut choices = [None; 3];
-    let mut families: Vec<Family> = (0..3)
-        .map(|i| {
-            let (fault, window, modulation) = targets[i];
-            let (fam, choice) = view.family(fault, window, modulation, s, scratch, &mut terms[i]);
-            choices[i] = choice;
-            fam
-        })
-        .collect();
+    let mut families: Vec<Family> = targets.iter().map(|&(fault, window, modulation)| view.family(fault, window, modulation, s, scratch, &mut terms)).collect();
     if kinematic {
         diagnosis::mark_shaft_harmonics(&mut families, f.shaft_hz, view.df);
     }
@@ -52,12 +45,11 @@ pub(super) fn locate(view: &SesView, f: &FaultFrequencies, search: &Search, s: &
         let notched = super::notch::without_family(view, &first, scratch);
         let rest = SesView { power: &notched, ..*view };
         scratch.reset();
-        let mut rest_terms = Vec::new();
-        let mut others: Vec<Family> = (0..3)
-            .filter(|&i| targets[i].0 != first.fault)
-            .map(|i| {
-                let (fault, window, modulation) = targets[i];
-                let (mut fam, _) = rest.family(fault, window, modulation, s, scratch, &mut rest_terms);
+        let mut others: Vec<Family> = targets
+            .iter()
+            .filter(|t| t.0 != first.fault)
+            .map(|&(fault, window, modulation)| {
+                let mut fam = rest.family(fault, window, modulation, s, scratch, &mut terms);
                 if kinematic {
                     diagnosis::mark_shaft_harmonics(std::slice::from_mut(&mut fam), f.shaft_hz, view.df);
                 }

@@ -81,8 +81,8 @@ pub(crate) struct LocatorScratch {
     pub(super) windows: Vec<Complex<f64>>,
     /// Window maxima of the current signal's SES power.
     argmax: RangeArgmax,
-    /// Comb terms of the outer, inner and ball family searches.
-    pub(super) comb_terms: [Vec<f64>; 3],
+    /// The family searches' comb terms (a buffer reused from search to search).
+    pub(super) comb_terms: Vec<f64>,
 }
 
 impl LocatorScratch {

@@ -147,9 +147,7 @@ impl<'a> SesView<'a> {
     }
 
     /// Locates one family (outer, inner or ball) whose fundamental lies in
-    /// `window`. `terms` receives every candidate's comb terms (kept to
-    /// reuse the buffer), and the defining line chosen (order, bin) is
-    /// returned with the family.
+    /// `window`; `terms` is the buffer for every candidate's comb terms.
     pub fn family(
         &self,
         fault: Fault,
@@ -158,10 +156,10 @@ impl<'a> SesView<'a> {
         s: &LocatorSettings,
         scratch: &mut LocatorScratch,
         terms: &mut Vec<f64>,
-    ) -> (Family, Option<(usize, usize)>) {
+    ) -> Family {
         terms.clear();
         let choice = self.choose(fault, window, modulation.map(|m| m.1), terms, scratch);
-        (self.measure_family(fault, window, modulation, choice, s, scratch), choice)
+        self.measure_family(fault, window, modulation, choice, s, scratch)
     }
 
     /// The defining line (order, bin) of the family in `window`: the
