@@ -9,7 +9,8 @@ use rayon::prelude::*;
 
 use ballpass::config::load_case;
 use ballpass::integrate::Rk4;
-use ballpass::model::{cost, Model, Params};
+use ballpass::ensemble::cost;
+use ballpass::model::{Model, Params};
 use ballpass::quasistatic;
 
 struct Bearing {
@@ -45,12 +46,8 @@ fn single_core(c: &mut Criterion) {
     let steps = 2000;
     let mut g = c.benchmark_group("rk4_f64_one_core");
     g.throughput(Throughput::Elements(14 * steps as u64));
-    eprintln!(
-        "counted work: {} flops, {} sqrt, {} sin/cos+atan per ball-RK4-step (11 strips)",
-        cost::flops_per_ball_step(11),
-        cost::sqrts_per_ball_step(11),
-        cost::transcendentals_per_ball_step()
-    );
+    let w = cost::table1();
+    eprintln!("counted work: {:.0} flops, {:.1} sqrt, {:.1} transcendental per ball-RK4-step ({} strips, Model<Counted>)", w.flops, w.sqrts, w.transcendentals, w.strips);
     let mut b = Bearing::new(15000.0);
     b.steps(1000); // past the start transient
     g.bench_function("table1_15000rpm", |bench| bench.iter(|| b.steps(steps)));

@@ -2,7 +2,6 @@ use anyhow::Result;
 use serde_json::json;
 
 use crate::ensemble::{self, bench, Engines};
-use crate::model::cost;
 
 /// Throughput against ensemble size: kernels, their CPU twin and the f64 reference.
 #[derive(clap::Args, Debug)]
@@ -35,18 +34,18 @@ pub fn run(a: Args) -> Result<()> {
     // The kernels wherever they can run (a CPU Vulkan device too), else the reference.
     let mut sel = ensemble::select(crate::config::Backend::Gpu).or_else(|_| ensemble::select(crate::config::Backend::Auto)).map_err(anyhow::Error::msg)?;
     eprintln!("kernels on {}: {} ({})", sel.backend, sel.adapter, sel.note);
+    let work = ensemble::cost::table1();
     eprintln!(
-        "counted work per ball-step: {} flops (+{} sqrt, {} sin/cos/atan)",
-        cost::flops_per_ball_step(11),
-        cost::sqrts_per_ball_step(11),
-        cost::transcendentals_per_ball_step()
+        "counted work per ball-step: {:.0} flops (+{:.1} sqrt, {:.1} transcendental) — Model<Counted>, {} strips, mean of {} steps",
+        work.flops, work.sqrts, work.transcendentals, work.strips, work.steps
     );
     // A step costs the same whatever its length: simulated seconds at the
     // default (auto) step of the Fig. 12 case scale from those at 1 µs.
     let fig12 = crate::config::load_case(Some("niu2015"), None, &[])?;
     let auto_h = crate::sim::step::resolve(&fig12)?.1.step_s;
     eprintln!("simulated s/s: variants × simulated time per wall second at the Fig. 12 case's auto step, {:.3} µs", auto_h * 1e6);
-    let mut report = json!({"backend": sel.backend, "adapter": sel.adapter, "flops_per_ball_step": cost::flops_per_ball_step(11), "auto_step_s": auto_h});
+    let mut report = json!({"backend": sel.backend, "adapter": sel.adapter, "flops_per_ball_step": work.flops, "auto_step_s": auto_h,
+        "sqrts_per_ball_step": work.sqrts, "transcendentals_per_ball_step": work.transcendentals, "counted_work": work});
     let mut failed = Vec::new();
     if a.check {
         let c = check(&mut sel)?;

@@ -13,7 +13,6 @@ use super::variant::Variant;
 use super::EnsembleError;
 use crate::config::{load_case, Case};
 use crate::integrate::Rk4;
-use crate::model::cost;
 
 /// One measurement.
 #[derive(Clone, Debug, Serialize)]
@@ -26,7 +25,7 @@ pub struct Point {
     /// The step measured at, and variants × simulated seconds per wall second at it.
     pub step_s: f64,
     pub simulated_seconds_per_second: f64,
-    /// Counted flops (model::cost) per second.
+    /// Counted flops per second (`cost::table1`, the healthy Table-1 census).
     pub gflops: f64,
 }
 
@@ -69,7 +68,7 @@ fn point(backend: &str, variants: usize, balls: usize, steps: u32, seconds: f64,
         ball_steps_per_second: bs,
         step_s: h,
         simulated_seconds_per_second: variants as f64 * steps as f64 * h / seconds,
-        gflops: bs * cost::flops_per_ball_step(11) as f64 * 1e-9,
+        gflops: bs * super::cost::table1().flops * 1e-9,
     }
 }
 

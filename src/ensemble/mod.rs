@@ -4,6 +4,7 @@
 
 pub mod backend;
 pub mod bench;
+pub mod cost;
 pub mod error;
 pub mod estimate;
 pub mod files;

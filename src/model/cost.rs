@@ -1,46 +1,54 @@
-//! Floating-point work of one ball per RK4 step, counted operation by
-//! operation from the code of `contact`, `cage` and `dynamics` (+, −, ×, ÷
-//! and comparisons each one flop; square roots and transcendental functions
-//! counted apart). The count is for a ball not touching its pocket, the
-//! steady state of a healthy bearing; a pocket contact adds about 120 flops.
+//! Floating-point work of one ball per RK4 step, counted, not written: the
+//! model runs in `counted::Counted` (the derivative evaluations and the RK4
+//! update the CPU f64 path runs, on the same values) and every +, −, ×, ÷,
+//! comparison (min, max, abs, clamp) and rounding counts one flop; square
+//! roots and transcendental functions are counted apart. The bodies' work
+//! (cage, inner race, housing), shared by the balls, is divided among them:
+//! flops per ball-step × ball-steps per second is the whole bearing's rate.
+//! `ensemble::cost` takes the census on real cases.
+//!
+//! The WGSL kernel's work differs from this count: math.wgsl evaluates sin,
+//! cos and atan by its own polynomials (each ≈ 10–20 flops where a GPU has
+//! no special-function unit for them, counted here as one transcendental),
+//! its compiler contracts a·b + c into one FMA (two flops here, one
+//! instruction there), and its time stepping keeps compensated (Kahan)
+//! sums of the f32 state, a few flops per variable the f64 RK4 has not.
+//! GFLOP/s figures are therefore rates of the model's counted arithmetic,
+//! not of the instructions a device issued.
 
-/// Per contact: geometry (36), normal force (17), traction set-up (18),
-/// accumulation (6), and 71 per strip.
-pub const CONTACT_FIXED: u64 = 36 + 17 + 18 + 6;
-pub const PER_STRIP: u64 = 71;
-/// Frames (26), pocket test (49), sums and accelerations (31), reactions
-/// to inertial axes and their reduction (26).
-pub const BALL_FIXED: u64 = 26 + 49 + 31 + 26;
-/// RK4 stages and update for the 9 state variables of a ball.
-pub const RK4_UPDATE: u64 = 9 * 12;
+use std::collections::BTreeMap;
 
-/// Flops of one derivative evaluation of one ball.
-pub const fn flops_per_ball_evaluation(strips: u64) -> u64 {
-    BALL_FIXED + 2 * (CONTACT_FIXED + PER_STRIP * strips)
+use super::counted::{Counts, Op};
+
+/// Work per ball-step: mean counts over the steps a census sampled, divided
+/// by the balls.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct BallStepCost {
+    pub strips: usize,
+    pub flops: f64,
+    pub sqrts: f64,
+    pub transcendentals: f64,
+    /// Each kind of operation (`counted::Op::name`) per ball-step.
+    pub by_op: BTreeMap<&'static str, f64>,
+    /// Steps the mean is over.
+    pub steps: u64,
 }
 
-/// Flops of one RK4 step of one ball (four evaluations and the update).
-pub const fn flops_per_ball_step(strips: u64) -> u64 {
-    4 * flops_per_ball_evaluation(strips) + RK4_UPDATE
-}
+impl BallStepCost {
+    /// From the counts of `steps` RK4 steps of a bearing of `balls` balls.
+    pub fn from_counts(c: &Counts, steps: u64, balls: usize, strips: usize) -> Self {
+        let per = |n: u64| n as f64 / (steps as f64 * balls as f64);
+        Self {
+            strips,
+            flops: per(c.flops()),
+            sqrts: per(c.sqrts()),
+            transcendentals: per(c.transcendentals()),
+            by_op: Op::ALL.iter().map(|&o| (o.name(), per(c.get(o)))).filter(|&(_, n)| n > 0.0).collect(),
+            steps,
+        }
+    }
 
-/// Square roots per ball-step: 3 per contact plus 1 per strip, 1 for the pocket.
-pub const fn sqrts_per_ball_step(strips: u64) -> u64 {
-    4 * (2 * (3 + strips) + 1)
-}
-
-/// sin/cos pairs and arctangents per ball-step.
-pub const fn transcendentals_per_ball_step() -> u64 {
-    // θ, the pocket offset, and per contact the strip start and step angles; one atan per contact.
-    4 * (1 + 1 + 2 * 2 + 2)
-}
-
-#[cfg(test)]
-mod tests {
-    #[test]
-    fn table1_count() {
-        // 11 strips: about 7.5 kflop per ball-step.
-        let f = super::flops_per_ball_step(11);
-        assert!((7000..8000).contains(&f), "{f}");
+    pub fn op(&self, name: &str) -> f64 {
+        self.by_op.get(name).copied().unwrap_or(0.0)
     }
 }

@@ -6,6 +6,7 @@ pub mod cage;
 pub mod contact;
 pub mod bounds;
 pub mod cost;
+pub mod counted;
 pub mod defect;
 pub mod dynamics;
 pub mod energy;

@@ -350,6 +350,104 @@ impl Params<f64> {
     }
 }
 
+impl Params<f64> {
+    /// The same constants in another scalar (each rounded by `Real::c`).
+    pub fn to<T: super::real::Real>(&self) -> Params<T> {
+        let c = T::c;
+        let v = |x: &[f64]| x.iter().map(|&x| c(x)).collect::<Vec<T>>();
+        let race = |r: &RaceParams<f64>| RaceParams {
+            groove_offset_r: c(r.groove_offset_r),
+            groove_offset_x: c(r.groove_offset_x),
+            groove_radius: c(r.groove_radius),
+            free_distance: c(r.free_distance),
+            stiffness: c(r.stiffness),
+            axis_coefficient: c(r.axis_coefficient),
+            damping: c(r.damping),
+            hertz: r.hertz.to(),
+        };
+        let traction = match self.traction {
+            Traction::Simple { mu_inf, u_m } => Traction::Simple { mu_inf: c(mu_inf), u_m: c(u_m) },
+            Traction::Gupta { a, b, c: cc, d, u_eps } => Traction::Gupta { a: c(a), b: c(b), c: c(cc), d: c(d), u_eps: c(u_eps) },
+            Traction::Smooth { mu_inf, u_m } => Traction::Smooth { mu_inf: c(mu_inf), u_m: c(u_m) },
+        };
+        let g = &self.cage;
+        let s = &self.shaft;
+        Params {
+            balls: self.balls,
+            pitch_radius: c(self.pitch_radius),
+            ball_radius: c(self.ball_radius),
+            ball_mass: c(self.ball_mass),
+            ball_inertia: c(self.ball_inertia),
+            inner: race(&self.inner),
+            outer: race(&self.outer),
+            strip_position: v(&self.strip_position),
+            strip_weight: v(&self.strip_weight),
+            traction,
+            cage: CageParams {
+                mass: c(g.mass),
+                polar_inertia: c(g.polar_inertia),
+                pocket_clearance: c(g.pocket_clearance),
+                pocket_stiffness: c(g.pocket_stiffness),
+                pocket_damping: c(g.pocket_damping),
+                pocket_friction: c(g.pocket_friction),
+                guide_clearance: c(g.guide_clearance),
+                land_coefficient: c(g.land_coefficient),
+                land_damping: c(g.land_damping),
+                land_friction: c(g.land_friction),
+                land_contact_radius: c(g.land_contact_radius),
+                guidance: g.guidance,
+                friction_speed: c(g.friction_speed),
+            },
+            inner_race_mass: c(self.inner_race_mass),
+            inner_race_transverse_inertia: c(self.inner_race_transverse_inertia),
+            inner_race_polar_inertia: c(self.inner_race_polar_inertia),
+            tilt_free: self.tilt_free,
+            misalignment: self.misalignment.map(c),
+            moment_y: c(self.moment_y),
+            moment_z: c(self.moment_z),
+            housing_mass: c(self.housing_mass),
+            housing_stiffness: c(self.housing_stiffness),
+            housing_damping: c(self.housing_damping),
+            shaft_speed: c(self.shaft_speed),
+            load_x: c(self.load_x),
+            load_y: c(self.load_y),
+            load_z: c(self.load_z),
+            pitch_angle: c(self.pitch_angle),
+            free_contact_angle: c(self.free_contact_angle),
+            defects: self
+                .defects
+                .iter()
+                .map(|d| DefectParams {
+                    site: d.site,
+                    half_width: c(d.half_width),
+                    depth: c(d.depth),
+                    edge_radius: c(d.edge_radius),
+                    angle: c(d.angle),
+                    point_mass: d.point_mass,
+                    body_direction: d.body_direction.map(c),
+                })
+                .collect(),
+            ball_radius_offset: v(&self.ball_radius_offset),
+            ball_slot: self.ball_slot.clone(),
+            oriented: self.oriented,
+            waves: std::array::from_fn(|k| Waves { first_order: self.waves[k].first_order, cos: v(&self.waves[k].cos), sin: v(&self.waves[k].sin) }),
+            roughness: Roughness { scale: self.roughness.scale.map(c), knots: self.roughness.knots, seed: self.roughness.seed },
+            shaft: ShaftForces {
+                imbalance: c(s.imbalance),
+                imbalance_phase: c(s.imbalance_phase),
+                misalignment_1x: c(s.misalignment_1x),
+                misalignment_2x: c(s.misalignment_2x),
+                misalignment_phase: c(s.misalignment_phase),
+            },
+            modes: self
+                .modes
+                .iter()
+                .map(|m| ModeParams { omega_sq: c(m.omega_sq), damping: c(m.damping), gain: c(m.gain), participation: c(m.participation), sensor: c(m.sensor) })
+                .collect(),
+        }
+    }
+}
+
 impl<T: super::real::Real> Params<T> {
     /// Mass and moment of inertia of ball j, whose diameter deviates from
     /// the nominal within its tolerance class (m ∝ D³, I ∝ D⁵).
