@@ -87,9 +87,11 @@ fn traction_curves_and_defects_cost_what_they_evaluate() {
     let simple = census(&case("simple", &[], 11).unwrap()).unwrap();
     let smooth = census(&case("smooth", &[], 11).unwrap()).unwrap();
     let gupta = census(&case("gupta", &[], 11).unwrap()).unwrap();
-    // One tanh (smooth) or exp (Gupta) per strip of each loaded contact and evaluation.
-    assert_eq!(smooth.op("hyperbolic"), 88.0, "{smooth:?}");
+    // One exp (Gupta) per strip of each loaded contact and evaluation: 11 × 2 × 4;
+    // one tanh (smooth) likewise, but for strips slipping below 10⁻³ u_m (its series).
     assert_eq!(gupta.op("exp"), 88.0, "{gupta:?}");
+    let tanh = smooth.op("hyperbolic");
+    assert!((87.0..=88.0).contains(&tanh), "{smooth:?}");
     assert_eq!(simple.op("hyperbolic") + simple.op("exp"), 0.0);
     assert!(smooth.flops + smooth.sqrts + smooth.transcendentals > simple.flops + simple.sqrts + simple.transcendentals);
     // A spall adds its rejection test to every contact, and pit geometry where a ball is over it.
@@ -102,7 +104,8 @@ fn traction_curves_and_defects_cost_what_they_evaluate() {
 #[test]
 fn bench_json_reports_the_census() {
     let out = Command::new(env!("CARGO_BIN_EXE_ballpass"))
-        .args(["bench", "--variants", "1", "--budget", "1", "--cpu", "false", "--json"])
+        // 1000 steps of one variant: the shortest run the case's validation accepts at 10,500 r/min.
+        .args(["bench", "--variants", "1", "--budget", "14000", "--cpu", "false", "--json"])
         .env("XDG_RUNTIME_DIR", std::env::temp_dir())
         .output()
         .unwrap();
@@ -117,5 +120,16 @@ fn bench_json_reports_the_census() {
     if let Some(k) = j["rows"][0]["kernel"].as_object() {
         let (bs, gf) = (k["ball_steps_per_second"].as_f64().unwrap(), k["gflops"].as_f64().unwrap());
         assert!((gf - bs * w.flops * 1e-9).abs() <= 1e-12 * gf, "{gf} vs {bs} × {}", w.flops);
+    }
+}
+
+#[test]
+fn every_traction_and_defect_has_a_census() {
+    let t = ballpass::ensemble::cost::table(11).unwrap();
+    assert_eq!(t.len(), 18);
+    eprintln!("{:>8} {:>17} {:>9} {:>7} {:>9}", "traction", "defect", "flops", "sqrt", "transc.");
+    for (traction, defect, c) in &t {
+        eprintln!("{traction:>8} {defect:>17} {:>9.1} {:>7.2} {:>9.2}", c.flops, c.sqrts, c.transcendentals);
+        assert!(c.flops.is_finite() && c.flops > 5000.0, "{traction} {defect}: {c:?}");
     }
 }

@@ -7,12 +7,13 @@
 //! flops per ball-step × ball-steps per second is the whole bearing's rate.
 //! `ensemble::cost` takes the census on real cases.
 //!
-//! The WGSL kernel's work differs from this count: math.wgsl evaluates sin,
-//! cos and atan by its own polynomials (each ≈ 10–20 flops where a GPU has
-//! no special-function unit for them, counted here as one transcendental),
-//! its compiler contracts a·b + c into one FMA (two flops here, one
-//! instruction there), and its time stepping keeps compensated (Kahan)
-//! sums of the f32 state, a few flops per variable the f64 RK4 has not.
+//! The WGSL kernel's work differs from this count: math.wgsl evaluates
+//! sin_cos by a range reduction and two polynomials (≈ 28 flops) and atan by
+//! Cephes' reduction and polynomial (≈ 18), each counted here as one
+//! transcendental (exp and tanh stay the device's built-ins); its compiler
+//! may contract a·b + c into one FMA (two flops here, one instruction there);
+//! and its time stepping keeps compensated (Kahan) sums of the f32 state, a
+//! few flops per variable that the f64 RK4 has not.
 //! GFLOP/s figures are therefore rates of the model's counted arithmetic,
 //! not of the instructions a device issued.
 
