@@ -9,6 +9,7 @@
 //! - `--ignored benchmark_full`: the whole evaluation set (`BENCH_RECORDS`,
 //!   default 4000), and the same with a gear on a shaft the analysis is not
 //!   told about;
+//! - `BENCH_ORACLE_BAND=1`: every record demodulated in its true resonance band;
 //! - `--ignored calibrate`: the best family score on the healthy
 //!   calibration set (its own seeds), from which the threshold comes.
 
