@@ -5,13 +5,15 @@
 
 #import ballpass::layout::{GpuCrossing, GpuImpact, BODY_VARS, SHAFT_ANGLE, BALL_VARS, BODY_MODES, MAX_MODES, UNSET, FAIL_BALL_STRIDE, FAIL_BODIES, FIR_SLOTS_PER_LANE}
 #import ballpass::bindings::{run, params, taps, balls, bodies, fir, signal, impacts, VID, P}
-#import ballpass::math::{kahan, not_finite, atan_acc, PI, TWO_PI_HI, TWO_PI_LO}
+#import ballpass::math::{kahan, two_sum, not_finite, atan_acc, PI, TWO_PI_HI, TWO_PI_LO}
 #import ballpass::ball::{Bodies, BallOutput, DefectProbe, ball_forces, bodies_derivative, spall_of}
 #import ballpass::cage::CageMotion
 
 var<workgroup> wg_body: array<array<f32, BODY_VARS>, 8>;
 var<workgroup> wg_react: array<array<f32, 10>, 64>;
 var<workgroup> wg_signal: array<vec2<f32>, 8>;
+// What the stage value of φ_c misses of the true angle (see ball_forces).
+var<workgroup> wg_phi_lo: array<f32, 8>;
 var<workgroup> wg_status: array<u32, 8>;
 var<workgroup> wg_fail: array<u32, 64>;
 var<workgroup> wg_close: array<GpuImpact, 128>;
@@ -216,8 +218,10 @@ fn main(@builtin(local_invocation_index) li: u32, @builtin(workgroup_id) wid: ve
         var acc: array<f32, BALL_VARS>;
         var accb: array<f32, 32>;
         var probe: BallOutput;
+        var theta_lo = -c[2];
         if running && leader {
             wg_body[lv] = by;
+            wg_phi_lo[lv] = -bc[0];
         }
         workgroupBarrier();
         for (var stage = 0u; stage < 4u; stage++) {
@@ -233,7 +237,7 @@ fn main(@builtin(local_invocation_index) li: u32, @builtin(workgroup_id) wid: ve
             }
             var o: BallOutput;
             if running && is_ball {
-                o = ball_forces(lane, ys, has_spall, body_of(wg_body[lv]));
+                o = ball_forces(lane, ys, theta_lo - wg_phi_lo[lv], has_spall, body_of(wg_body[lv]));
                 wg_react[li] = array<f32, 10>(o.inner_reaction.x, o.inner_reaction.y, o.inner_reaction.z, o.outer_reaction.x, o.outer_reaction.y, o.cage_reaction.x, o.cage_reaction.y, o.cage_reaction.z, o.inner_moment.x, o.inner_moment.y);
                 if stage == 0u {
                     probe = o;
@@ -264,6 +268,7 @@ fn main(@builtin(local_invocation_index) li: u32, @builtin(workgroup_id) wid: ve
                 }
                 next[SHAFT_ANGLE] = by[SHAFT_ANGLE] + a_next * (P.shaft_step_hi + P.shaft_step_lo);
                 wg_body[lv] = next;
+                wg_phi_lo[lv] = two_sum(by[0], a_next * h * kb[0], one).y - bc[0];
             }
             workgroupBarrier();
             if running && is_ball {
@@ -271,6 +276,7 @@ fn main(@builtin(local_invocation_index) li: u32, @builtin(workgroup_id) wid: ve
                     acc[k] += w * o.d[k];
                     ys[k] = y[k] + a_next * h * o.d[k];
                 }
+                theta_lo = two_sum(y[2], a_next * h * o.d[2], one).y - c[2];
             }
         }
         // Compensated update, wrapping and the range check.

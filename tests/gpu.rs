@@ -86,9 +86,14 @@ fn every_branch_agrees_with_cpu_f64() {
         ("inner-land guidance", vec!["cage.guidance=inner"]),
         ("point-mass inner spall", vec!["defect.race=inner", "defect.angle_deg=100", "defect.ball_model=point"]),
         ("radial load, outer spall", vec!["operating.radial_load_n=1000", "defect.race=outer", "defect.angle_deg=100"]),
+        ("per-ball scatter", vec!["bearing.ball_diameter_deviations_m=[1e-6,-5e-7,0,2e-7,0,0,-1e-6,0,3e-7,0,0,0,-2e-7,0]"]),
+        // At 3000 r/min, as in the other ball-spall comparison: at 15,000 the spall's impacts
+        // make the run chaotic (2.8·10⁻⁵ over 60 ms there).
+        ("ball spall", vec!["defect.race=ball", "defect.angle_deg=90", "operating.shaft_rpm=3000"]),
     ];
     // A 60 ms record: over 20 ms the unloaded balls' fluctuating slip under a radial load
-    // moves the window's mean orbit speed by up to 6·10⁻⁵ between f32 and f64; over 80 ms by 1·10⁻⁵.
+    // moves the window's mean orbit speed by up to 6·10⁻⁵ between f32 and f64 (more than the
+    // bound below), over 80 ms by 1·10⁻⁵, so the record is 60 ms long.
     let window = ["simulation.settle_s=0.01", "simulation.duration_s=0.06"];
     let mut cases: Vec<Case> = branches.iter().map(|(_, b)| case(&[&window[..], &b[..]].concat())).collect();
     let dir = tempfile::tempdir().unwrap();
@@ -120,17 +125,13 @@ fn every_branch_agrees_with_cpu_f64() {
         worst.push((name, t, l));
     }
     for (name, t, l) in worst {
-        // Smooth traction is the exception. Its gap is the f32 rounding of each ball's lead over
-        // its pocket, δ = θ − φ_c − jΔ, formed at every RK4 stage from two wrapped angles near ±π
-        // (an ulp of 2.4·10⁻⁷ rad, 8 nm at the pitch radius): the pocket contact feels it as
-        // noise, the balls rattle in their pockets (orbit-speed spread 0.07 rad/s against
-        // 9·10⁻⁴ in f64) and, with smooth traction's balls still creeping towards their orbit
-        // speed (f64: 691.65 rad/s over 20 ms, 692.11 over 60, 692.24 over 100), the mean moves
-        // by 2·10⁻⁴ over 60 ms. The f32 twin shows the same 2.06·10⁻⁴ (the curve itself evaluated
-        // in f64 there: 2.02·10⁻⁴), and the f64 reference reproduces it with only θ rounded to
-        // f32 where forces are evaluated (1.5·10⁻⁴) or only δ formed from f32 θ and φ_c
-        // (2.0·10⁻⁴); every other variable rounded alone moves it by under 10⁻⁶.
-        let bound = if *name == "smooth traction" { 5e-4 } else { 5e-5 };
+        // One bound for every branch but smooth traction. There the f32 balls wander in their
+        // pockets (orbit-speed spread 0.07 rad/s over 60 ms against 9·10⁻⁴ in f64) and, with
+        // smooth traction's orbit speed still creeping up, the mean moves by 1.75·10⁻⁴. Forming
+        // each ball's lead over its pocket from the compensated angles (`pocket_lead`) took the
+        // twin from 2.06·10⁻⁴ to 1.79·10⁻⁴ only and left the spread as it was: the rounding of
+        // δ = θ − φ_c − jΔ is not what drives the wander.
+        let bound = if *name == "smooth traction" { 3e-4 } else { 2e-5 };
         assert!(t < bound, "{name}: orbit speed or dynamic BPF {t:e} relative from the f64 reference");
         assert!(l < 1e-3, "{name}: cage speed or contact angle {l:e} relative from the f64 reference");
     }

@@ -2,9 +2,9 @@
 // reactions (one invocation's work), and the bodies' equations (one lane's).
 #define_import_path ballpass::ball
 
-#import ballpass::bindings::P
+#import ballpass::bindings::{P, run}
 #import ballpass::layout::GpuRace
-#import ballpass::math::{sin_cos, to_local, to_inertial, rotate, wrap_angle, atan2_acc}
+#import ballpass::math::{sin_cos, to_local, to_inertial, rotate, wrap_angle, atan2_acc, pocket_lead}
 #import ballpass::contact::{BallMotion, RaceMotion, ContactForce, geometry, force, pitted_force}
 #import ballpass::cage::{CageMotion, pocket, land}
 #import ballpass::ring::{inner_race_motion, reaction_moment}
@@ -185,7 +185,9 @@ fn race_contact(inner: bool, ball: BallMotion, rm: RaceMotion, j: u32, theta: f3
     return RaceContact(force(race, ball, rm, g), no_probe());
 }
 
-fn ball_forces(j: u32, s: array<f32, BALL_VARS>, has_spall: bool, b: Bodies) -> BallOutput {
+// lead_lo: the part of θ − φ_c that s[2] and b.cage.phi miss (their
+// compensations and stage increments).
+fn ball_forces(j: u32, s: array<f32, BALL_VARS>, lead_lo: f32, has_spall: bool, b: Bodies) -> BallOutput {
     let theta = s[2];
     let theta_dot = s[5];
     let r = P.pitch_radius + s[1];
@@ -219,7 +221,7 @@ fn ball_forces(j: u32, s: array<f32, BALL_VARS>, has_spall: bool, b: Bodies) -> 
     }
     let ci = race_contact(true, motion, inner, j, theta, theta_dot, b.shaft_angle, spall, has_spall);
     let co = race_contact(false, motion, outer, j, theta, theta_dot, b.shaft_angle, spall, has_spall);
-    let delta = wrap_angle(theta - b.cage.phi - f32(j) * P.pitch_angle);
+    let delta = pocket_lead(theta, b.cage.phi, lead_lo, f32(j) * P.pitch_angle, run.one);
     let fp = pocket(motion, b.cage, delta, sin_t, cos_t);
     let f = ci.f.force + co.f.force + fp.force;
     let m = ci.f.moment + co.f.moment + fp.moment;

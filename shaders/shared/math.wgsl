@@ -75,6 +75,28 @@ fn wrap_angle(a: f32) -> f32 {
     return a - TWO_PI_HI * floor((a + PI) / TWO_PI_HI);
 }
 
+// a + b as (s, e) with s + e exact: Fast2Sum on the larger magnitude first
+// (twin: model::real::two_sum); `one` as in `kahan`.
+fn two_sum(a: f32, b: f32, one: f32) -> vec2<f32> {
+    let big = abs(a) >= abs(b);
+    let x = select(b, a, big);
+    let y = select(a, b, big);
+    let s = x + y;
+    return vec2<f32>(s, y - (s * one - x));
+}
+
+// A ball's lead over its pocket centre, θ − φ − pocket wrapped, with lo the
+// part of θ − φ the two values miss (twin: model::real::pocket_lead). The
+// heads are subtracted exactly, so δ keeps its own precision, not an ulp of
+// angles near ±π.
+fn pocket_lead(theta: f32, phi: f32, lo: f32, pocket: f32, one: f32) -> f32 {
+    let a = two_sum(theta, -phi, one);
+    let b = two_sum(a.x, -pocket, one);
+    // k ∈ {−2, …, 1}: k·2π_hi and t − k·2π_hi are exact (Sterbenz).
+    let k = floor((b.x + PI) / TWO_PI_HI);
+    return (b.x - k * TWO_PI_HI) + (((a.y + b.y) + lo) - k * TWO_PI_LO);
+}
+
 // (e_θ, e_r) components of inertial (y, z) at azimuth with (sin, cos) = sc.
 fn to_local(y: f32, z: f32, sc: vec2<f32>) -> vec2<f32> {
     return vec2<f32>(y * sc.y - z * sc.x, y * sc.x + z * sc.y);

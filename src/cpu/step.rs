@@ -12,6 +12,7 @@ use crate::config::MAX_HOUSING_MODES;
 use crate::model::state::{ball, housing, BALL_STRIDE, BODIES_MAX, INNER_LEN, MODE_LEN};
 use crate::kernel::VariantState;
 use crate::model::bounds::{self, WRAPPED_ANGLE};
+use crate::model::real::{two_sum, Real};
 use crate::model::Model;
 
 pub const PI: f32 = std::f32::consts::PI;
@@ -124,6 +125,10 @@ pub fn advance(p: &GpuParams, model: &Model<f32>, run: &GpuRun, taps: &[f32], st
         let mut acc = vec![[0f32; BALL_VARS]; z];
         let mut accb = [0f32; BODY_VARS];
         let mut k0_sensor = [0f32; 2];
+        // What the stage values of θ and φ_c miss of the true angles (y − c
+        // plus the stage increment): the pocket lead adds it (`pocket_lead`).
+        let mut theta_lo: Vec<f32> = st.balls.iter().map(|bl| -bl.c[ball::THETA]).collect();
+        let mut phi_lo = -b.c[0];
         for stage in 0..4 {
             let (a_next, w) = match stage {
                 0 => (0.5, 1.0),
@@ -140,7 +145,7 @@ pub fn advance(p: &GpuParams, model: &Model<f32>, run: &GpuRun, taps: &[f32], st
             let mut kball = vec![[0f32; BALL_VARS]; z];
             for j in 0..z {
                 let q = model.params.ball_slot[j].map(|_| &ys[j][BALL_QUAT..BALL_QUAT + 4]);
-                let o = model.ball(j, &ys[j][..BALL_STRIDE], q, &bodies);
+                let o = model.ball_compensated(j, &ys[j][..BALL_STRIDE], theta_lo[j] - phi_lo, q, &bodies);
                 kball[j][..BALL_STRIDE].copy_from_slice(&o.derivative);
                 kball[j][BALL_QUAT..BALL_QUAT + 4].copy_from_slice(&o.orientation_derivative);
                 for k in 0..3 {
@@ -165,11 +170,14 @@ pub fn advance(p: &GpuParams, model: &Model<f32>, run: &GpuRun, taps: &[f32], st
                     acc[j][v] += w * kball[j][v];
                     ys[j][v] = st.balls[j].y[v] + a_next * h * kball[j][v];
                 }
+                let th = ball::THETA;
+                theta_lo[j] = two_sum(st.balls[j].y[th], a_next * h * kball[j][th]).1 - st.balls[j].c[th];
             }
             for v in 0..BODIES_MAX {
                 accb[v] += w * kb[v];
                 yb[v] = b.y[v] + a_next * h * kb[v];
             }
+            phi_lo = two_sum(b.y[0], a_next * h * kb[0]).1 - b.c[0];
             yb[SHAFT_ANGLE] = b.y[SHAFT_ANGLE] + a_next * (p.shaft_step_hi + p.shaft_step_lo);
         }
         // ---- compensated update and wrapping
@@ -226,7 +234,7 @@ pub fn advance(p: &GpuParams, model: &Model<f32>, run: &GpuRun, taps: &[f32], st
             for j in 0..z {
                 let bl = &mut st.balls[j];
                 let pr = &probe[j];
-                for (k, v) in [pr.inner_angle_tan.atan(), pr.outer_angle_tan.atan(), pr.inner_load, pr.outer_load].into_iter().enumerate() {
+                for (k, v) in [pr.inner_angle_tan.atan_acc(), pr.outer_angle_tan.atan_acc(), pr.inner_load, pr.outer_load].into_iter().enumerate() {
                     kahan_add(&mut bl.sums[k], &mut bl.sums_c[k], v, one);
                 }
             }

@@ -45,7 +45,7 @@ fn to_ball<T: Real>(v: Vec3<T>, s: T, c: T) -> Vec3<T> {
 #[inline(always)]
 pub fn pocket<T: Real>(p: &Params<T>, ball: &BallMotion<T>, cage: &CageMotion<T>, delta: T, sin_t: T, cos_t: T) -> PocketForce<T> {
     let cp = &p.cage;
-    let (s, c) = delta.sin_cos();
+    let (s, c) = delta.sin_cos_acc();
     let r = p.pitch_radius + ball.dr;
     // Cage centre displacement and velocity in the ball frame, then the pocket frame.
     let cage_disp = to_pocket(Vec3::new(T::zero(), cage.y * cos_t - cage.z * sin_t, cage.y * sin_t + cage.z * cos_t), s, c);

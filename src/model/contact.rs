@@ -216,8 +216,8 @@ pub fn traction_at<T: Real>(p: &Params<T>, ball: &BallMotion<T>, rm: &RaceMotion
     // Strip angles ψ_k = a σ_k / (fD), stepped by rotation.
     let n = p.strip_position.len();
     let dpsi = if n > 1 { semi_major * (p.strip_position[1] - p.strip_position[0]) / fd } else { T::zero() };
-    let (s0, c0) = (semi_major * p.strip_position[0] / fd).sin_cos();
-    let (sd, cd) = dpsi.sin_cos();
+    let (s0, c0) = (semi_major * p.strip_position[0] / fd).sin_cos_acc();
+    let (sd, cd) = dpsi.sin_cos_acc();
     let (mut sk, mut ck) = (s0, c0);
     let mut force = Vec3::zeros();
     let mut moment = Vec3::zeros();

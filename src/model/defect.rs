@@ -106,14 +106,14 @@ impl<T: Real> PitPoint<T> {
 /// ray misses the ball. The knife edge.
 #[inline(always)]
 fn race_ray<T: Real>(delta: T, d_b: T, r_b: T, psi: T, concave: bool) -> Option<PitPoint<T>> {
-    let (s, c) = psi.sin_cos();
+    let (s, c) = psi.sin_cos_acc();
     let q = d_b * d_b * s * s;
     let disc = r_b * r_b - q;
     if disc < T::zero() {
         return None;
     }
     let root = disc.sqrt();
-    let half = (psi * T::c(0.5)).sin();
+    let half = (psi * T::c(0.5)).sin_acc();
     let chord = T::c(2.0) * d_b * half * half;
     // ρ_far − R_race (concave) or R_race − ρ_near (convex), as δ minus small terms.
     let overlap = if concave { delta - chord - q / (r_b + root) } else { delta + chord - q / (r_b + root) };
@@ -141,14 +141,14 @@ fn race_lip<T: Real>(delta: T, geom: T, d_b: T, r_b: T, r_race: T, psi_f: T, r_e
     let rho_c = if concave { r_race + r_e } else { r_race - r_e };
     // |B − C_e|² = s0² + 4 d ρ_c sin²(ψ_f/2), s0 = R_b + r_e − δ = |d − ρ_c|.
     let s0 = r_b + r_e - geom;
-    let half = (psi_f * T::c(0.5)).sin();
+    let half = (psi_f * T::c(0.5)).sin_acc();
     let q = T::c(4.0) * d_b * rho_c * half * half;
     let l = (s0 * s0 + q).sqrt();
     let overlap = delta - q / (s0 + l);
     // (B − C_e)/|B − C_e| in (n, t): n = (d − ρ_c) + 2 ρ_c sin²(ψ_f/2).
     let chord = T::c(2.0) * rho_c * half * half;
     let un = (if concave { -s0 } else { s0 } + chord) / l;
-    let ut = -rho_c * psi_f.sin() / l;
+    let ut = -rho_c * psi_f.sin_acc() / l;
     PitPoint::central(overlap, if concave { un } else { -un }, ut, r_b)
 }
 
@@ -156,9 +156,9 @@ fn race_lip<T: Real>(delta: T, geom: T, d_b: T, r_b: T, r_race: T, psi_f: T, r_e
 /// radius `r`) with the unpitted race; used for spalls on the ball.
 #[inline(always)]
 fn ball_ray<T: Real>(delta: T, d_b: T, r_b: T, phi: T, concave_race: bool) -> PitPoint<T> {
-    let half = (phi * T::c(0.5)).sin();
+    let half = (phi * T::c(0.5)).sin_acc();
     let k = T::c(4.0) * d_b * r_b * half * half;
-    let (s, c) = phi.sin_cos();
+    let (s, c) = phi.sin_cos_acc();
     // overlap = δ − (a − √(a² − k)) (concave) or δ − (√(a² + k) − a) (convex).
     let overlap = if concave_race {
         let a = d_b + r_b;
@@ -179,9 +179,9 @@ fn ball_ray<T: Real>(delta: T, d_b: T, r_b: T, phi: T, concave_race: bool) -> Pi
 #[inline(always)]
 fn ball_lip<T: Real>(delta: T, d_b: T, r_b: T, r_race: T, phi_f: T, r_e: T, concave_race: bool) -> PitPoint<T> {
     let rl = r_b - r_e;
-    let half = (phi_f * T::c(0.5)).sin();
+    let half = (phi_f * T::c(0.5)).sin_acc();
     let k = T::c(4.0) * d_b * rl * half * half;
-    let (s, c) = phi_f.sin_cos();
+    let (s, c) = phi_f.sin_cos_acc();
     if concave_race {
         // Race centre O at −d ê: |C − O|² = (d + R_b − r_e)² − k; overlap |C − O| + r_e − R_race.
         let a = d_b + rl;
@@ -214,8 +214,8 @@ pub fn centre_distance<T: Real>(delta: T, r_b: T, r_race: T, concave: bool) -> T
 #[inline(always)]
 pub fn lip_offset<T: Real>(surface: Surface, r_b: T, r_race: T, r_e: T) -> T {
     match surface {
-        Surface::Race { concave } => (r_e / if concave { r_race + r_e } else { r_race - r_e }).asin(),
-        Surface::Ball { .. } => (r_e / (r_b - r_e)).asin(),
+        Surface::Race { concave } => (r_e / if concave { r_race + r_e } else { r_race - r_e }).asin_acc(),
+        Surface::Ball { .. } => (r_e / (r_b - r_e)).asin_acc(),
     }
 }
 

@@ -128,18 +128,18 @@ impl<T: Real> Model<T> {
         // The inner race's own azimuth under the ball.
         let phi_i = wrap_angle(theta - shaft_angle);
         let psi = wrap_angle(psi);
-        let first = |n: u32, a: T| (T::c(n as f64) * a).sin_cos();
+        let first = |n: u32, a: T| (T::c(n as f64) * a).sin_cos_acc();
         if !w[surface::OUTER].cos.is_empty() {
             let (s0, c0) = first(w[surface::OUTER].first_order, theta);
             outer += w[surface::OUTER].at(sin_t, cos_t, s0, c0);
         }
         if !w[surface::INNER].cos.is_empty() {
-            let (s1, c1) = phi_i.sin_cos();
+            let (s1, c1) = phi_i.sin_cos_acc();
             let (s0, c0) = first(w[surface::INNER].first_order, phi_i);
             inner += w[surface::INNER].at(s1, c1, s0, c0);
         }
         if !w[surface::BALL].cos.is_empty() {
-            let (s1, c1) = psi.sin_cos();
+            let (s1, c1) = psi.sin_cos_acc();
             let (s0, c0) = first(w[surface::BALL].first_order, psi);
             let (here, there) = w[surface::BALL].at_and_opposite(s1, c1, s0, c0);
             outer += here;
@@ -157,11 +157,18 @@ impl<T: Real> Model<T> {
     /// `q` is the ball's attitude when a spall on it is tracked.
     #[inline(always)]
     pub fn ball(&self, j: usize, s: &[T], q: Option<&[T]>, b: &Bodies<T>) -> BallOutput<T> {
+        self.ball_compensated(j, s, T::zero(), q, b)
+    }
+
+    /// `ball`, with `lead_lo` the part of θ − φ_c the values in `s` and `b`
+    /// do not hold (the f32 kernels' compensations; see `pocket_lead`).
+    #[inline(always)]
+    pub fn ball_compensated(&self, j: usize, s: &[T], lead_lo: T, q: Option<&[T]>, b: &Bodies<T>) -> BallOutput<T> {
         let p = &self.params;
         let theta = s[ball::THETA];
         let theta_dot = s[ball::THETA_DOT];
         let r = p.pitch_radius + s[ball::DR];
-        let (sin_t, cos_t) = theta.sin_cos();
+        let (sin_t, cos_t) = theta.sin_cos_acc();
         let motion = BallMotion {
             x: s[ball::X],
             dr: s[ball::DR],
@@ -193,7 +200,7 @@ impl<T: Real> Model<T> {
         let ctx = Crossing { j, theta, theta_dot, shaft_angle: b.shaft_angle, spall };
         let (fi, pi) = self.race_contact(RaceKind::Inner, &motion, &inner, &ctx);
         let (fo, po) = self.race_contact(RaceKind::Outer, &motion, &outer, &ctx);
-        let delta = wrap_angle(theta - b.cage.phi - T::c(j as f64) * p.pitch_angle);
+        let delta = T::pocket_lead(theta, b.cage.phi, lead_lo, T::c(j as f64) * p.pitch_angle);
         let fp = cage::pocket(p, &motion, &b.cage, delta, sin_t, cos_t);
 
         let f = fi.force + fo.force + fp.force;
@@ -288,7 +295,7 @@ impl<T: Real> Model<T> {
         // through δ and its azimuth — the force below is then its exact
         // gradient and the lip conservative (the running r_race moves with
         // the contact across the groove, 25× faster than the ball).
-        let cos_a0 = p.free_contact_angle.cos();
+        let cos_a0 = p.free_contact_angle.cos_acc();
         let r_ref = if concave { (p.pitch_radius + p.ball_radius * cos_a0) / cos_a0 } else { (p.pitch_radius - p.ball_radius * cos_a0) / cos_a0 };
         for (i, d) in p.defects.iter().enumerate() {
             let rounded = d.edge_radius > T::zero() && !d.point_mass;
@@ -309,7 +316,7 @@ impl<T: Real> Model<T> {
                         // The pit spans θ_d ± w_d/(2 r_c0) in azimuth about the race's own
                         // centre (it moves with the race), r_c0 the contact's radius at α0.
                         let c = g.centre_offset;
-                        let rel = rel + (-c.y).atan2(c.z);
+                        let rel = rel + (-c.y).atan2_acc(c.z);
                         (defect::Surface::Race { concave }, rel * cos_a0, d.half_width / r_ref, rate, rate.abs() * r_race, r_ref)
                     } else {
                         (defect::Surface::Race { concave }, rel * cos_a, d.half_width / r_race, rate, rate.abs() * r_race, r_race)
@@ -323,13 +330,13 @@ impl<T: Real> Model<T> {
                     let binormal = g.normal.cross(&tangent);
                     let (dn, dt, db) = (sd.dot(&g.normal), sd.dot(&tangent), sd.dot(&binormal));
                     let half = d.half_width / r_b;
-                    if dn <= T::zero() || db.abs() > half.sin() {
+                    if dn <= T::zero() || db.abs() > half.sin_acc() {
                         continue;
                     }
                     // The spall turns with the ball relative to the orbiting contact frame.
                     let rel_omega = ball.omega + Vec3::new(cx.theta_dot, T::zero(), T::zero());
                     let rate = rel_omega.dot(&binormal);
-                    (defect::Surface::Ball { concave_race: concave }, dt.atan2(dn), half, rate, rate.abs() * r_b, r_race)
+                    (defect::Surface::Ball { concave_race: concave }, dt.atan2_acc(dn), half, rate, rate.abs() * r_b, r_race)
                 }
             };
             let shape = defect::PitShape { centre, half_width: half, depth: d.depth, edge_radius: d.edge_radius, point_mass: d.point_mass, profile: rm.profile };
@@ -489,7 +496,7 @@ impl<T: Real> Model<T> {
             (s.misalignment_2x, T::c(2.0) * shaft_angle + s.misalignment_phase),
         ] {
             if amp != T::zero() {
-                let (sa, ca) = angle.sin_cos();
+                let (sa, ca) = angle.sin_cos_acc();
                 f[0] += amp * sa;
                 f[1] += amp * ca;
             }
