@@ -222,3 +222,31 @@ pub fn pocket_lead<T: Real>(theta: T, phi: T, lo: T, pocket: T) -> T {
     let k = ((t + T::pi()) / hi2).floor();
     (t - k * hi2) + (((e1 + e2) + lo) - k * lo2)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The port keeps math.wgsl's promise (an ulp or two) against f64, over
+    /// the wrapped angles and a few turns beyond.
+    #[test]
+    fn the_wgsl_port_is_accurate_to_an_ulp_or_two() {
+        let ulp = |x: f64| (f32::from_bits((x as f32).abs().to_bits() + 1) - (x as f32).abs()) as f64;
+        let (mut worst_s, mut worst_t) = (0f64, 0f64);
+        for i in 0..20001 {
+            let x = -20.0 + 40.0 * i as f64 / 20000.0;
+            let (s, c) = (x as f32).sin_cos_acc();
+            let xf = (x as f32) as f64;
+            worst_s = worst_s.max((s as f64 - xf.sin()).abs() / ulp(1.0)).max((c as f64 - xf.cos()).abs() / ulp(1.0));
+            let t = (x as f32).atan_acc() as f64;
+            worst_t = worst_t.max((t - xf.atan()).abs() / ulp(xf.atan()));
+        }
+        assert!(worst_s < 2.0 && worst_t < 3.0, "sin/cos {worst_s} ulp of 1, atan {worst_t} ulp");
+        // The compensated lead of two angles near ±π against f64.
+        let (th, ph) = (3.1415f64 + 1e-8, -3.1414f64);
+        let lead = f32::pocket_lead(th as f32, ph as f32, (th - (th as f32) as f64 - (ph - (ph as f32) as f64)) as f32, 0.0);
+        let exact = th - ph - std::f64::consts::TAU;
+        // Within an ulp of δ (3·10⁻¹¹ rad); the plain f32 difference misses by up to 2.4·10⁻⁷.
+        assert!((lead as f64 - exact).abs() < 6e-11, "{lead} vs {exact}");
+    }
+}
