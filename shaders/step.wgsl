@@ -194,7 +194,6 @@ fn main(@builtin(local_invocation_index) li: u32, @builtin(workgroup_id) wid: ve
         fail_var = bd.fail_var;
         instants = bd.instants;
         wg_status[lv] = status;
-        wg_body[lv] = by;
     }
     // This lane's filter slots: lane, lane + lanes, …
     var acc_fir: array<vec2<f32>, FIR_SLOTS_PER_LANE>;
@@ -217,7 +216,10 @@ fn main(@builtin(local_invocation_index) li: u32, @builtin(workgroup_id) wid: ve
         var acc: array<f32, BALL_VARS>;
         var accb: array<f32, 32>;
         var probe: BallOutput;
-        // wg_body holds `by`: written before the loop and at the end of each step's update.
+        if running && leader {
+            wg_body[lv] = by;
+        }
+        workgroupBarrier();
         for (var stage = 0u; stage < 4u; stage++) {
             var a_next = 0.5;
             var w = 2.0;
@@ -255,24 +257,15 @@ fn main(@builtin(local_invocation_index) li: u32, @builtin(workgroup_id) wid: ve
                 if stage == 0u {
                     wg_signal[lv] = rate.sensor;
                 }
+                var next: array<f32, BODY_VARS>;
                 for (var k = 0u; k < SHAFT_ANGLE; k++) {
                     accb[k] += w * kb[k];
+                    next[k] = by[k] + a_next * h * kb[k];
                 }
-                // The last stage's bodies are read by no one.
-                if stage < 3u {
-                    var next: array<f32, BODY_VARS>;
-                    for (var k = 0u; k < SHAFT_ANGLE; k++) {
-                        next[k] = by[k] + a_next * h * kb[k];
-                    }
-                    next[SHAFT_ANGLE] = by[SHAFT_ANGLE] + a_next * (P.shaft_step_hi + P.shaft_step_lo);
-                    wg_body[lv] = next;
-                }
+                next[SHAFT_ANGLE] = by[SHAFT_ANGLE] + a_next * (P.shaft_step_hi + P.shaft_step_lo);
+                wg_body[lv] = next;
             }
-            // After the last stage the balls need nothing from the leader until
-            // the update's barrier (wg_react is next written after it).
-            if stage < 3u {
-                workgroupBarrier();
-            }
+            workgroupBarrier();
             if running && is_ball {
                 for (var k = 0u; k < BALL_VARS; k++) {
                     acc[k] += w * o.d[k];
@@ -311,8 +304,6 @@ fn main(@builtin(local_invocation_index) li: u32, @builtin(workgroup_id) wid: ve
             let cg = wrap_turns(vec2<f32>(by[0], bc[0]), &cage_turns);
             by[0] = cg.x;
             bc[0] = cg.y;
-            // The next step's stage 0 reads it after the barriers below.
-            wg_body[lv] = by;
         }
         workgroupBarrier();
         if running && leader {

@@ -52,19 +52,16 @@ fn geometry(race: GpuRace, ball: BallMotion, rm: RaceMotion) -> ContactGeometry 
     let rho = sqrt(a * a + ut * ut);
     let radial = (ball.dr - u.z - race.groove_offset_r) + ut * ut / (rho + a);
     let axial = ball.x - u.x - race.groove_offset_x;
-    // One division per length, then products (twin: the same order).
-    let inv_rho = 1.0 / rho;
-    let n_rho = vec3<f32>(0.0, -ut * inv_rho, a * inv_rho);
+    let n_rho = vec3<f32>(0.0, -ut / rho, a / rho);
     let r_bc = vec3<f32>(axial, 0.0, 0.0) + n_rho * radial;
     let distance = sqrt(axial * axial + radial * radial);
-    let inv_d = 1.0 / distance;
-    let ex = axial * inv_d;
-    let er = radial * inv_d;
+    let ex = axial / distance;
+    let er = radial / distance;
     var g: ContactGeometry;
     g.r_bc = r_bc;
     g.distance = distance;
     g.deflection = distance - (race.free_distance - ball.radius_offset) + rm.profile;
-    g.normal = r_bc * inv_d;
+    g.normal = r_bc / distance;
     g.across = vec3<f32>(-er, 0.0, 0.0) + n_rho * ex;
     g.angle_tan = axial / radial;
     g.centre_offset = vec3<f32>(ball.x - u.x, -ut, a);
@@ -101,26 +98,21 @@ fn traction_at(ball: BallMotion, rm: RaceMotion, centre: vec3<f32>, origin: vec3
     let scd = sin_cos(dpsi);
     var sk = sc_first.x;
     var ck = sc_first.y;
-    // Strip point d = groove + fd m with m = n cos ψ + t sin ψ, so
-    // u0 + w × d = (u0 + w × groove) + cos ψ fd (w × n) + sin ψ fd (w × t)
-    // and Σ d × f = groove × Σ f + fd Σ m × f: no d per strip (twin: the same).
-    let u_groove = u_zero + cross(w, groove);
-    let w_n = cross(w, normal) * fd;
-    let w_t = cross(w, across) * fd;
     var force = vec3<f32>(0.0);
-    var arm_moment = vec3<f32>(0.0);
+    var moment = vec3<f32>(0.0);
     for (var k = 0u; k < n; k++) {
         let m = normal * ck + across * sk;
-        let uu = u_groove + w_n * ck + w_t * sk;
+        let d = groove + m * fd;
+        let uu = u_zero + cross(w, d);
         let ut = uu - m * dot(uu, m);
         let fk = ut * (mu_over_u_sq(kind, tc[0], tc[1], tc[2], tc[3], tc[4], dot(ut, ut)) * load * P.strip_weight[k]);
         force += fk;
-        arm_moment += cross(m, fk);
+        moment += cross(d, fk);
         let sn = sk * scd.y + ck * scd.x;
         ck = ck * scd.y - sk * scd.x;
         sk = sn;
     }
-    return Traction(force, cross(groove, force) + arm_moment * fd);
+    return Traction(force, moment);
 }
 
 fn traction(race: GpuRace, ball: BallMotion, rm: RaceMotion, g: ContactGeometry, load: f32, semi_major: f32) -> Traction {

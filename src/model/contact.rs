@@ -72,15 +72,12 @@ pub fn geometry<T: Real>(p: &Params<T>, race: &RaceParams<T>, ball: &BallMotion<
     // ρ − R_g without forming either: (A − R_g) + (ρ − A).
     let radial = (ball.dr - u.z - race.groove_offset_r) + ut * ut / (rho + a);
     let axial = ball.x - u.x - race.groove_offset_x;
-    // One division per length, then products (the kernel's order).
-    let inv_rho = T::one() / rho;
-    let n_rho = Vec3::new(T::zero(), -ut * inv_rho, a * inv_rho);
+    let n_rho = Vec3::new(T::zero(), -ut / rho, a / rho);
     let r_bc = Vec3::new(axial, T::zero(), T::zero()) + n_rho * radial;
     let distance = (axial * axial + radial * radial).sqrt();
-    let inv_d = T::one() / distance;
-    let ex = axial * inv_d;
-    let er = radial * inv_d;
-    let normal = r_bc * inv_d;
+    let ex = axial / distance;
+    let er = radial / distance;
+    let normal = r_bc / distance;
     let across = Vec3::new(-er, T::zero(), T::zero()) + n_rho * ex;
     ContactGeometry {
         r_bc,
@@ -222,26 +219,21 @@ pub fn traction_at<T: Real>(p: &Params<T>, ball: &BallMotion<T>, rm: &RaceMotion
     let (s0, c0) = (semi_major * p.strip_position[0] / fd).sin_cos();
     let (sd, cd) = dpsi.sin_cos();
     let (mut sk, mut ck) = (s0, c0);
-    // Strip point d = groove + fD m, m = n cos ψ + t sin ψ: u0 + w × d =
-    // (u0 + w × groove) + cos ψ fD (w × n) + sin ψ fD (w × t), and
-    // Σ d × f = groove × Σ f + fD Σ m × f, so no d is formed per strip.
-    let u_groove = u0 + w.cross(&groove);
-    let w_n = w.cross(&frame.normal) * fd;
-    let w_t = w.cross(&frame.across) * fd;
     let mut force = Vec3::zeros();
-    let mut arm_moment = Vec3::zeros();
+    let mut moment = Vec3::zeros();
     for k in 0..n {
         let m = frame.normal * ck + frame.across * sk;
-        let u = u_groove + w_n * ck + w_t * sk;
+        let d = groove + m * fd;
+        let u = u0 + w.cross(&d);
         let ut = u - m * u.dot(&m);
         let fk = ut * (p.traction.mu_over_u_sq(ut.norm_squared()) * load * p.strip_weight[k]);
         force += fk;
-        arm_moment += m.cross(&fk);
+        moment += d.cross(&fk);
         let sn = sk * cd + ck * sd;
         ck = ck * cd - sk * sd;
         sk = sn;
     }
-    (force, groove.cross(&force) + arm_moment * fd)
+    (force, moment)
 }
 
 /// Loads of the points of a pitted contact.
