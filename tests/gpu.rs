@@ -1,7 +1,7 @@
 //! The WGSL kernels, run for real on whatever wgpu adapter the machine has
 //! (Mesa's lavapipe on CI), against the CPU f64 reference.
 
-use ballpass::config::{load_case, Case};
+use ballpass::config::Case;
 use ballpass::ensemble::{self, Engines, Selection, Variant, VariantResult};
 use ballpass::kernel::Engine;
 use ballpass::gpu::{context, GpuEngine};
@@ -20,10 +20,8 @@ fn selection(e: GpuEngine) -> Selection {
     Selection { backend: e.backend(), engine: Engines::Gpu(Box::new(e)), adapter, note: String::new(), selftest: None }
 }
 
-fn case(sets: &[&str]) -> Case {
-    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
-    load_case(Some("niu2015"), None, &sets).unwrap()
-}
+mod branches;
+use branches::case;
 
 fn run_gpu(cases: &[Case], dispatch: Option<u32>, chunk: Option<usize>) -> Vec<VariantResult> {
     let mut e = engine();
@@ -74,39 +72,21 @@ fn wgsl_f32_agrees_with_cpu_f64() {
     assert_agree(&cases);
 }
 
-/// Every model branch the other tests leave out, in one ensemble: the kernel against the f64
+/// Every model branch (tests/branches), in one ensemble: the kernel against the f64
 /// reference in orbit speed and dynamic BPFs, cage speed and contact angles. A longer
 /// validation (minutes on lavapipe): `cargo test --release --test gpu -- --ignored --nocapture`.
 #[test]
 #[ignore]
 fn every_branch_agrees_with_cpu_f64() {
-    let branches: Vec<(&str, Vec<&'static str>)> = vec![
-        ("Gupta traction", vec!["traction.model=gupta"]),
-        ("smooth traction", vec!["traction.model=smooth"]),
-        ("inner-land guidance", vec!["cage.guidance=inner"]),
-        ("point-mass inner spall", vec!["defect.race=inner", "defect.angle_deg=100", "defect.ball_model=point"]),
-        ("radial load, outer spall", vec!["operating.radial_load_n=1000", "defect.race=outer", "defect.angle_deg=100"]),
-        ("per-ball scatter", vec!["bearing.ball_diameter_deviations_m=[1e-6,-5e-7,0,2e-7,0,0,-1e-6,0,3e-7,0,0,0,-2e-7,0]"]),
-        // At 3000 r/min, as in the other ball-spall comparison: at 15,000 the spall's impacts
-        // make the run chaotic (2.8·10⁻⁵ over 60 ms there).
-        ("ball spall", vec!["defect.race=ball", "defect.angle_deg=90", "operating.shaft_rpm=3000"]),
-    ];
     // A 60 ms record: over 20 ms the unloaded balls' fluctuating slip under a radial load
     // moves the window's mean orbit speed by up to 6·10⁻⁵ between f32 and f64 (more than the
     // bound below), over 80 ms by 1·10⁻⁵, so the record is 60 ms long.
     let window = ["simulation.settle_s=0.01", "simulation.duration_s=0.06"];
-    let mut cases: Vec<Case> = branches.iter().map(|(_, b)| case(&[&window[..], &b[..]].concat())).collect();
+    // The ball spall at 3000 r/min, as in the other ball-spall comparison: at 15,000 its
+    // impacts make the run chaotic (2.8·10⁻⁵ over 60 ms there).
+    let ball_spall_speed = [("ball spall", "operating.shaft_rpm=3000")];
     let dir = tempfile::tempdir().unwrap();
-    let two = dir.path().join("two-defects.toml");
-    std::fs::write(
-        &two,
-        "[[defect]]\nrace = \"outer\"\nwidth_m = 1e-3\ndepth_m = 1e-4\nangle_deg = 100\n\
-         [[defect]]\nrace = \"inner\"\nwidth_m = 0.5e-3\ndepth_m = 1e-4\nangle_deg = 40\n",
-    )
-    .unwrap();
-    let sets: Vec<String> = window.iter().map(|s| s.to_string()).collect();
-    cases.push(load_case(Some(two.to_str().unwrap()), None, &sets).unwrap());
-    let branches: Vec<&str> = branches.iter().map(|(n, _)| *n).chain(["two defects"]).collect();
+    let (branches, cases): (Vec<&str>, Vec<Case>) = branches::cases(dir.path(), &window, &ball_spall_speed).into_iter().unzip();
     // The f64 references on the other cores while the kernels run.
     let (gpu, reference) = rayon::join(|| run_gpu(&cases, None, None), || {
         use rayon::prelude::*;

@@ -3,43 +3,14 @@
 //! every segment starts both from the kernel's state, so what is compared is
 //! one segment's arithmetic, not the growth of a difference over a run.
 
-use ballpass::config::{load_case, Case};
+use ballpass::config::Case;
 use ballpass::cpu::CpuTwin;
 use ballpass::ensemble::{self, Variant};
 use ballpass::gpu::{context, GpuEngine};
 use ballpass::kernel::{Engine, VariantState};
 use ballpass::model::state::ball;
 
-fn case(sets: &[&str]) -> Case {
-    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
-    load_case(Some("niu2015"), None, &sets).unwrap()
-}
-
-/// Every model branch, each as one variant of one ensemble (one plan, one step).
-fn branches(dir: &std::path::Path, window: &[&str]) -> Vec<(&'static str, Case)> {
-    let spall = ["defect.race=outer", "defect.angle_deg=100"];
-    let list: Vec<(&'static str, Vec<&str>)> = vec![
-        ("simple traction, outer spall", spall.to_vec()),
-        ("Gupta traction", vec!["traction.model=gupta"]),
-        ("smooth traction", vec!["traction.model=smooth"]),
-        ("inner-land guidance", vec!["cage.guidance=inner"]),
-        ("point-mass inner spall", vec!["defect.race=inner", "defect.angle_deg=100", "defect.ball_model=point"]),
-        ("radial load, outer spall", vec!["operating.radial_load_n=1000", "defect.race=outer", "defect.angle_deg=100"]),
-        ("per-ball scatter", vec!["bearing.ball_diameter_deviations_m=[1e-6,-5e-7,0,2e-7,0,0,-1e-6,0,3e-7,0,0,0,-2e-7,0]"]),
-        ("ball spall", vec!["defect.race=ball", "defect.angle_deg=90"]),
-    ];
-    let mut out: Vec<(&'static str, Case)> = list.into_iter().map(|(n, s)| (n, case(&[window, &s[..]].concat()))).collect();
-    let two = dir.join("two-defects.toml");
-    std::fs::write(
-        &two,
-        "[[defect]]\nrace = \"outer\"\nwidth_m = 1e-3\ndepth_m = 1e-4\nangle_deg = 100\n\
-         [[defect]]\nrace = \"inner\"\nwidth_m = 0.5e-3\ndepth_m = 1e-4\nangle_deg = 40\n",
-    )
-    .unwrap();
-    let sets: Vec<String> = window.iter().map(|s| s.to_string()).collect();
-    out.push(("two defects", load_case(Some(two.to_str().unwrap()), None, &sets).unwrap()));
-    out
-}
+mod branches;
 
 const BALL_NAMES: [&str; 14] = ["ball x", "ball Δr", "ball θ", "ball ẋ", "ball ṙ", "ball θ̇", "ball ω_x", "ball ω_θ", "ball ω_r", "ball ψ", "ball q_w", "ball q_x", "ball q_y", "ball q_z"];
 const BODY_NAMES: [&str; 21] = [
@@ -121,7 +92,7 @@ fn gap(a: &VariantState, b: &VariantState, ball_scale: &[f32], body_scale: &[f32
 /// kernel's state at each segment's start, on the twin; the worst gap per branch.
 fn kernel_against_twin(window: &[&str], seg: u32, segments: usize) -> Vec<(&'static str, Gap)> {
     let dir = tempfile::tempdir().unwrap();
-    let named = branches(dir.path(), window);
+    let named = branches::cases(dir.path(), window, &[]);
     let cases: Vec<Case> = named.iter().map(|(_, c)| c.clone()).collect();
     let stepped = ensemble::common_step(&cases).unwrap().0;
     let plan = ensemble::common_plan(&stepped).unwrap();
