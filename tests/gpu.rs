@@ -101,19 +101,19 @@ fn every_branch_agrees_with_cpu_f64() {
         let tight = [rel(g.ball_orbit_speed_rad_s, f.ball_orbit_speed_rad_s), rel(g.bpfo_hz_dynamic, f.bpfo_hz_dynamic), rel(g.bpfi_hz_dynamic, f.bpfi_hz_dynamic)];
         let loose = [rel(g.cage_speed_rad_s, f.cage_speed_rad_s), rel(g.contact_angle_inner_deg, f.contact_angle_inner_deg), rel(g.contact_angle_outer_deg, f.contact_angle_outer_deg)];
         let (t, l) = (tight.iter().cloned().fold(0.0, f64::max), loose.iter().cloned().fold(0.0, f64::max));
-        println!("{name:>26}: orbit/BPFs within {t:.2e}, cage/angles within {l:.2e}");
+        println!("{name:>33}: orbit/BPFs within {t:.2e}, cage/angles within {l:.2e}");
         worst.push((name, t, l));
     }
     for (name, t, l) in worst {
-        // One bound for every branch but smooth traction. There the f32 balls wander in their
-        // pockets (orbit-speed spread 0.07 rad/s over 60 ms against 9·10⁻⁴ in f64) and, with
-        // smooth traction's orbit speed still creeping up, the mean moves by 1.75·10⁻⁴. Forming
-        // each ball's lead over its pocket from the compensated angles (`pocket_lead`) took the
-        // twin from 2.06·10⁻⁴ to 1.79·10⁻⁴ only and left the spread as it was: the rounding of
-        // δ = θ − φ_c − jΔ is not what drives the wander.
+        // One bound for every branch but smooth traction with exactly identical balls. There
+        // the balls' common motion is unstable: an asymmetry of 10⁻¹⁰ m (one ball 0.1 nm
+        // larger) sets them rattling in their pockets and moves the f64 mean orbit speed by
+        // 1.5·10⁻⁴ (tests/conditioning.rs), and f32's rounding is such an asymmetry. With the
+        // balls a micrometre apart ("smooth traction, per-ball scatter") the same branch is
+        // well conditioned and meets the common bound.
         let bound = if *name == "smooth traction" { 3e-4 } else { 2e-5 };
         assert!(t < bound, "{name}: orbit speed or dynamic BPF {t:e} relative from the f64 reference");
-        assert!(l < 1e-3, "{name}: cage speed or contact angle {l:e} relative from the f64 reference");
+        assert!(l < 5e-4, "{name}: cage speed or contact angle {l:e} relative from the f64 reference");
     }
 }
 

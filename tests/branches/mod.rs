@@ -4,6 +4,10 @@
 
 use ballpass::config::{load_case, Case};
 
+/// Ball diameters up to a micrometre from nominal (a real set is never
+/// exactly alike).
+pub const SCATTER: &str = "bearing.ball_diameter_deviations_m=[1e-6,-5e-7,0,2e-7,0,0,-1e-6,0,3e-7,0,0,0,-2e-7,0]";
+
 /// A niu2015 case with `sets` applied.
 pub fn case(sets: &[&str]) -> Case {
     let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
@@ -21,7 +25,8 @@ pub fn cases(dir: &std::path::Path, window: &[&str], extra: &[(&str, &'static st
         ("inner-land guidance", vec!["cage.guidance=inner"]),
         ("point-mass inner spall", vec!["defect.race=inner", "defect.angle_deg=100", "defect.ball_model=point"]),
         ("radial load, outer spall", vec!["operating.radial_load_n=1000", "defect.race=outer", "defect.angle_deg=100"]),
-        ("per-ball scatter", vec!["bearing.ball_diameter_deviations_m=[1e-6,-5e-7,0,2e-7,0,0,-1e-6,0,3e-7,0,0,0,-2e-7,0]"]),
+        ("per-ball scatter", vec![SCATTER]),
+        ("smooth traction, per-ball scatter", vec!["traction.model=smooth", SCATTER]),
         ("ball spall", vec!["defect.race=ball", "defect.angle_deg=90"]),
     ];
     let mut out: Vec<(&'static str, Case)> = list
