@@ -2,7 +2,7 @@
 //! short CPU f64 runs (the default ensemble's variants, the bundled studies'
 //! set-ups, inner and ball spalls over 3000–15,000 r/min) names the spalled
 //! part and nothing else, and its BPF is within 0.1 % of the same run's
-//! dynamic one (the ball-spall strike rate for balls). Compared with each
+//! dynamic one (for balls the period of the spalled ball's strikes on one race). Compared with each
 //! run's own dynamic values, so that model changes that move the BPFs do
 //! not break it.
 //!
@@ -126,7 +126,9 @@ fn check(s: &Sim) -> Result<String, String> {
         "outer" => (m.bpfo_hz_dynamic, e.bpfo_hz_envelope),
         "inner" => (m.bpfi_hz_dynamic, e.bpfi_hz_envelope),
         _ => {
-            let rate = m.impacts.first().map(|i| i.impact_rate_hz / 2.0).unwrap_or(f64::NAN);
+            // The spall's strikes on one race come once per spin relative to the cage (1 / BSF),
+            // but not on every spin: their period, not half their mean rate.
+            let rate = m.impacts.first().map(|i| 1.0 / i.same_ball_period_s).unwrap_or(f64::NAN);
             (rate, e.bsf_hz_envelope)
         }
     };
@@ -168,7 +170,7 @@ fn run_all(sims: Vec<Sim>) {
 }
 
 #[test]
-#[ignore = "a validation (about 1–2 min on 2 shared cores): 30 of 37 simulated cases right today — two ball spalls' lines off the dynamic one (9000, 15,000 r/min), four spalls called none (500 N axial load, 0.2 mm wide spalls), an inner spall called ball; run it with --ignored"]
+#[ignore = "a validation (about 2 min on 2 shared cores): 32 of 37 simulated cases right today — four spalls called none on 0.1 s records (500 N axial load, 0.2 mm wide spalls), an inner spall called ball; run it with --ignored"]
 fn simulated_defects_are_diagnosed_and_located_within_0_1_percent() {
     let mut sims = default_ensemble();
     for rpm in [3000.0, 9000.0, 15000.0] {

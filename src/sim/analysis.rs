@@ -104,14 +104,15 @@ pub fn model_lines_from_json(case: &Case, s: &serde_json::Value) -> Option<Model
     let rel_cage = finite(num(s, "cage_speed_oscillation_rad_s") / cage);
     let rel_orbit = finite(num(s, "ball_orbit_speed_spread_rad_s") / num(s, "ball_orbit_speed_rad_s").abs().max(f64::MIN_POSITIVE));
     let defects: Vec<DefectRace> = case.active_defects().map(|d| d.race).collect();
-    // (impacts, spacing spread relative, mean rate) of the defect on `race`.
-    let impacts_on = |race: DefectRace| -> Option<(f64, f64, f64)> {
-        s.get("impacts")?.as_array()?.iter().find_map(|i| {
-            let d = i.get("defect")?.as_u64()? as usize;
-            let n = num(i, "impacts");
-            (defects.get(d) == Some(&race) && n >= 2.0).then(|| (n, finite(num(i, "spacing_std_percent") / 100.0), num(i, "impact_rate_hz")))
+    // The impact statistics of the defect on `race`, if it struck twice.
+    let stats_of = |race: DefectRace| -> Option<&serde_json::Value> {
+        s.get("impacts")?.as_array()?.iter().find(|i| {
+            let d = i.get("defect").and_then(|d| d.as_u64()).map(|d| d as usize);
+            d.and_then(|d| defects.get(d)) == Some(&race) && num(i, "impacts") >= 2.0
         })
     };
+    // (impacts, spacing spread relative, mean rate) of the defect on `race`.
+    let impacts_on = |race: DefectRace| stats_of(race).map(|i| (num(i, "impacts"), finite(num(i, "spacing_std_percent") / 100.0), num(i, "impact_rate_hz")));
     let predicted = |hz: f64, race: DefectRace| {
         let mut var = (rel_cage * rel_cage + rel_orbit * rel_orbit) * hz * hz;
         // Only a spall struck on every pass (its impacts' rate within the
@@ -127,8 +128,14 @@ pub fn model_lines_from_json(case: &Case, s: &serde_json::Value) -> Option<Model
         }
         (hz.is_finite() && hz > 0.0).then(|| Predicted { hz, scatter_hz: var.sqrt() })
     };
-    let bsf = impacts_on(DefectRace::Ball).and_then(|(n, spread, rate)| {
-        let hz = rate / 2.0;
+    // A spalled ball strikes a race once per spin relative to the cage, but
+    // not on every spin (its spall's track may pass beside the contact for
+    // a while): the line is at the strikes' period on one race, not at half
+    // their mean rate.
+    let bsf = stats_of(DefectRace::Ball).and_then(|i| {
+        let n = num(i, "impacts");
+        let hz = 1.0 / num(i, "same_ball_period_s");
+        let spread = finite(num(i, "same_ball_period_std_percent") / 100.0);
         (hz.is_finite() && hz > 0.0).then(|| Predicted { hz, scatter_hz: spread * hz / n.sqrt() })
     });
     let ftf_hz = cage / std::f64::consts::TAU;

@@ -39,6 +39,28 @@ pub struct SpacingStats {
     /// The same ball's successive impacts (≈ the period of its orbit relative to the defect).
     pub same_ball_mean_spacing_s: f64,
     pub same_ball_spacing_std_percent: f64,
+    /// The period of one ball's strikes on one race when a strike may be
+    /// skipped: the gaps, each divided by the whole number of periods it
+    /// spans, averaged (`strike_period`). A spalled ball's is its spin period
+    /// relative to the cage (1 / BSF), whatever strikes its spall misses.
+    pub same_ball_period_s: f64,
+    /// Standard deviation of those per-period gaps, as a percentage of the period.
+    pub same_ball_period_std_percent: f64,
+}
+
+/// The period of a train some of whose events are missing: the shortest
+/// recurring gap (the 20th percentile, so that at least one gap in five must
+/// be a single period) refined over every gap as gap / round(gap / period).
+/// Returns (period, standard deviation of the per-period gaps).
+pub fn strike_period(gaps: &[f64]) -> (f64, f64) {
+    let mut sorted: Vec<f64> = gaps.iter().copied().filter(|g| g.is_finite() && *g > 0.0).collect();
+    if sorted.len() < 2 {
+        return (f64::NAN, f64::NAN);
+    }
+    sorted.sort_by(f64::total_cmp);
+    let shortest = sorted[(sorted.len() - 1) / 5];
+    let per: Vec<f64> = sorted.iter().map(|g| g / (g / shortest).round().max(1.0)).collect();
+    mean_std(&per)
 }
 
 #[derive(Clone, Debug, Default)]
@@ -134,6 +156,7 @@ pub fn spacing_stats(impacts: &[Impact], defects: usize) -> Vec<SpacingStats> {
                     }
                 }
                 let (sm, ssd) = mean_std(&same);
+                let (period, period_sd) = strike_period(&same);
                 let peaks: Vec<f64> = hits.iter().map(|i| i.peak_force_n).collect();
                 Some(SpacingStats {
                     defect: d,
@@ -145,6 +168,8 @@ pub fn spacing_stats(impacts: &[Impact], defects: usize) -> Vec<SpacingStats> {
                     max_peak_force_n: peaks.iter().cloned().fold(0.0, f64::max),
                     same_ball_mean_spacing_s: sm,
                     same_ball_spacing_std_percent: if same.len() > 1 { 100.0 * ssd / sm } else { f64::NAN },
+                    same_ball_period_s: period,
+                    same_ball_period_std_percent: 100.0 * period_sd / period,
                 })
             })
             .collect()
@@ -158,4 +183,37 @@ fn mean_std(v: &[f64]) -> (f64, f64) {
     let m = v.iter().sum::<f64>() / v.len() as f64;
     let var = v.iter().map(|x| (x - m) * (x - m)).sum::<f64>() / (v.len().max(2) - 1) as f64;
     (m, var.sqrt())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::strike_period;
+
+    /// A train with a third of its events missing, singly and in runs, and
+    /// 1 % timing jitter: the period comes back, not the mean gap.
+    #[test]
+    fn the_strike_period_survives_missing_strikes() {
+        let period = 2.452e-3;
+        let mut times = Vec::new();
+        let mut state = 7u64;
+        for k in 0..120 {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            let u = (state >> 11) as f64 / (1u64 << 53) as f64;
+            // Missing: every event in 30..40, and one in three elsewhere.
+            if (30..40).contains(&k) || u < 0.33 {
+                continue;
+            }
+            times.push(k as f64 * period + 0.01 * period * (2.0 * u - 1.0));
+        }
+        let gaps: Vec<f64> = times.windows(2).map(|w| w[1] - w[0]).collect();
+        let mean_gap = gaps.iter().sum::<f64>() / gaps.len() as f64;
+        let (p, sd) = strike_period(&gaps);
+        assert!((p / period - 1.0).abs() < 2e-3, "period {p} against {period}");
+        assert!(sd / p < 0.02, "spread {sd}");
+        assert!(mean_gap / period > 1.4, "the test's train must skip strikes ({mean_gap})");
+        // No skips: the mean gap itself.
+        let regular = vec![1.0e-3; 10];
+        assert!((strike_period(&regular).0 - 1.0e-3).abs() < 1e-15);
+        assert!(strike_period(&[1.0]).0.is_nan());
+    }
 }
