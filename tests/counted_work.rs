@@ -104,8 +104,9 @@ fn traction_curves_and_defects_cost_what_they_evaluate() {
 #[test]
 fn bench_json_reports_the_census() {
     let out = Command::new(env!("CARGO_BIN_EXE_ballpass"))
-        // 1000 steps of one variant: the shortest run the case's validation accepts at 10,500 r/min.
-        .args(["bench", "--variants", "1", "--budget", "14000", "--cpu", "false", "--json"])
+        // 32 steps of two variants (the fewest a measurement takes): far below a ball pass,
+        // which the measured cases' records must still see.
+        .args(["bench", "--variants", "2", "--budget", "1000", "--cpu", "false", "--json"])
         .env("XDG_RUNTIME_DIR", std::env::temp_dir())
         .output()
         .unwrap();

@@ -34,7 +34,9 @@ pub fn bench_cases(v: usize, steps: u32) -> Vec<Case> {
     (0..v)
         .map(|i| {
             let rpm = 6000.0 + 9000.0 * (i as f64 + 0.5) / v as f64;
-            let dur = (steps as f64 + 1.0) * 1e-6;
+            // A case must see a ball pass to be a run (1.7 ms at 6000 r/min); a
+            // measurement advances `steps` steps of it whatever its length.
+            let dur = ((steps as f64 + 1.0) * 1e-6).max(2e-3);
             load_case(
                 Some("niu2015"),
                 None,
