@@ -18,6 +18,7 @@
 
 use rustfft::num_complex::Complex;
 
+use super::order::kth_smallest;
 use super::rangemax::RangeArgmax;
 
 /// The squared envelope and its spectrum, as the locator reads them.
@@ -83,6 +84,9 @@ pub(crate) struct LocatorScratch {
     argmax: RangeArgmax,
     /// The family searches' comb terms (a buffer reused from search to search).
     pub(super) comb_terms: Vec<f64>,
+    /// dB over the floor of the current signal's bins, by bin (NaN: not yet
+    /// computed): neighbouring candidates of a comb share their bins.
+    bin_db: Vec<f64>,
 }
 
 impl LocatorScratch {
@@ -91,6 +95,7 @@ impl LocatorScratch {
         self.default_floors.clear();
         self.floors.clear();
         self.argmax.clear();
+        self.bin_db.clear();
     }
 }
 
@@ -156,23 +161,17 @@ impl<'a> SesView<'a> {
         }
         let half = (centre / 8).max(24).max(3 * excl);
         let hi_lim = self.max_bin.min(self.power.len() - 1);
-        let v = &mut scratch.median;
-        v.clear();
         let lo = centre.saturating_sub(half).max(1);
-        if centre > excl {
-            v.extend_from_slice(&self.power[lo..(centre - excl).max(lo)]);
-        }
-        if centre + excl < hi_lim {
-            v.extend_from_slice(&self.power[centre + excl + 1..=(centre + half).min(hi_lim)]);
-        }
-        if v.len() < 8 {
+        let left = if centre > excl { &self.power[lo..(centre - excl).max(lo)] } else { &[][..] };
+        let right = if centre + excl < hi_lim { &self.power[centre + excl + 1..=(centre + half).min(hi_lim)] } else { &[][..] };
+        let m = if left.len() + right.len() < 8 {
             // Too close to the edges for a neighbourhood: use the whole usable spectrum.
-            v.clear();
-            v.extend_from_slice(&self.power[1..=hi_lim.max(1)]);
-        }
-        let mid = v.len() / 2;
-        let (_, m, _) = v.select_nth_unstable_by(mid, |a, b| a.total_cmp(b));
-        let f = (*m / std::f64::consts::LN_2).max(f64::MIN_POSITIVE);
+            let all = &self.power[1..=hi_lim.max(1)];
+            kth_smallest(&[all], all.len() / 2, &mut scratch.median)
+        } else {
+            kth_smallest(&[left, right], (left.len() + right.len()) / 2, &mut scratch.median)
+        };
+        let f = (m / std::f64::consts::LN_2).max(f64::MIN_POSITIVE);
         if default {
             if scratch.default_floors.len() <= centre {
                 scratch.default_floors.resize(centre + 1, f64::NAN);
@@ -182,6 +181,19 @@ impl<'a> SesView<'a> {
             scratch.floors.insert((centre, excl), f);
         }
         f
+    }
+
+    /// 10·log10 of bin `k`'s power over its floor, at least 0 dB.
+    pub(super) fn db_over_floor(&self, k: usize, scratch: &mut LocatorScratch) -> f64 {
+        if let Some(&d) = scratch.bin_db.get(k).filter(|d| !d.is_nan()) {
+            return d;
+        }
+        let d = 10.0 * (self.power[k] / self.floor(k, scratch)).max(1.0).log10();
+        if scratch.bin_db.len() <= k {
+            scratch.bin_db.resize(k + 1, f64::NAN);
+        }
+        scratch.bin_db[k] = d;
+        d
     }
 
     /// Sub-bin offset of a peak at bin k (Candan 2011, bias-corrected).

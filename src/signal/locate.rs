@@ -99,7 +99,7 @@ impl<'a> SesView<'a> {
     fn comb_terms(&self, f0: f64, count: usize, modulation_hz: Option<f64>, scratch: &mut LocatorScratch, out: &mut Vec<f64>) {
         let mut db_at = |centre: f64| {
             self.best_near(centre, comb_radius(centre, self.df), scratch)
-                .map_or(f64::NAN, |k| 10.0 * (self.power[k] / self.floor(k, scratch)).max(1.0).log10())
+                .map_or(f64::NAN, |k| self.db_over_floor(k, scratch))
         };
         for h in 1..=count {
             out.push(db_at(h as f64 * f0));

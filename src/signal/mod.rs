@@ -8,7 +8,8 @@
 //! [`kurtogram`] (the most impulsive band), [`whiten`] (cepstral pre-whitening),
 //! [`findings`] (fault-frequency location and diagnosis, into the report):
 //! [`line`] (one line's floor, sub-bin frequency and significance),
-//! [`rangemax`] (the strongest bin of a window in O(1)),
+//! [`rangemax`] (the strongest bin of a window in O(1)), [`order`] (medians
+//! and quantiles of many bins),
 //! [`tracker`] (its mean frequency by phase tracking), [`locate`] (each
 //! fault's family of lines), [`diagnosis`] (which families are present),
 //! [`notch`] (the SES without an accepted family, for a second one);
@@ -25,6 +26,7 @@ pub mod kurtogram;
 pub mod line;
 pub mod locate;
 pub mod notch;
+pub mod order;
 pub mod plot;
 pub mod rangemax;
 pub mod report;

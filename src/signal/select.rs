@@ -28,6 +28,7 @@ use rustfft::{Fft, FftPlanner};
 
 use super::kurtogram::{fast_len, KurtogramPlan};
 use super::diagnosis::Fault;
+use super::order::kth_smallest;
 use super::search::Window;
 
 /// Mean of dB⁺ = 10·log10(max(1, x)) for the largest of three unit
@@ -95,6 +96,7 @@ pub(crate) struct SelectScratch {
     power: Vec<f64>,
     floor: Vec<f64>,
     sort: Vec<f64>,
+    products: Vec<f64>,
 }
 
 impl SelectScratch {
@@ -122,10 +124,7 @@ pub(crate) fn clip_shocks(env: &mut [f64], impacts: f64, sort: &mut Vec<f64>) ->
     }
     let above = (0.5 * impacts).clamp(2.0, m as f64 / 4.0);
     let index = m - 1 - (above as usize).min(m - 1);
-    sort.clear();
-    sort.extend_from_slice(env);
-    let (_, q, _) = sort.select_nth_unstable_by(index, |a, b| a.total_cmp(b));
-    let ceiling = SHOCK_RATIO * *q;
+    let ceiling = SHOCK_RATIO * kth_smallest(&[&*env], index, sort);
     if !(ceiling > 0.0) {
         return 0;
     }
@@ -154,11 +153,8 @@ fn segment_floor(power: &[f64], floor: &mut Vec<f64>, sort: &mut Vec<f64>) {
     let mut start = 1;
     while start < n {
         let end = (start + seg).min(n);
-        sort.clear();
-        sort.extend_from_slice(&power[start..end]);
-        let mid = sort.len() / 2;
-        let (_, m, _) = sort.select_nth_unstable_by(mid, |a, b| a.total_cmp(b));
-        centres.push(((start + end) as f64 / 2.0, (*m / std::f64::consts::LN_2).max(f64::MIN_POSITIVE)));
+        let m = kth_smallest(&[&power[start..end]], (end - start) / 2, sort);
+        centres.push(((start + end) as f64 / 2.0, (m / std::f64::consts::LN_2).max(f64::MIN_POSITIVE)));
         start = end;
     }
     for (j, f) in floor.iter_mut().enumerate() {
@@ -176,7 +172,13 @@ fn segment_floor(power: &[f64], floor: &mut Vec<f64>, sort: &mut Vec<f64>) {
 }
 
 /// The comb score of one family in one band's SES (see the module docs).
-fn family_score(power: &[f64], floor: &[f64], df: f64, t: &Target, shaft_hz: Option<f64>) -> f64 {
+///
+/// The best candidate's sum of dB is found from the products of the
+/// harmonics' power ratios (one logarithm per candidate fewer than the
+/// harmonics'): the sums are then taken, in the same order as always, only
+/// for the candidates whose product is within rounding of the largest, so
+/// the score is the one the sums of every candidate give.
+fn family_score(power: &[f64], floor: &[f64], df: f64, t: &Target, shaft_hz: Option<f64>, products: &mut Vec<f64>) -> f64 {
     let n = power.len();
     let hs = t.harmonics();
     let lo = t.window.lo_hz.max(2.0 * df);
@@ -184,6 +186,16 @@ fn family_score(power: &[f64], floor: &[f64], df: f64, t: &Target, shaft_hz: Opt
     if hi < lo || ((hs as f64 * hi) / df).ceil() as usize + 2 >= n {
         return f64::NEG_INFINITY;
     }
+    // Power over the floor of the strongest of three bins, at least 1.
+    let ratio = |j: usize| -> f64 {
+        let best = power[j - 1].max(power[j]).max(power[j + 1]);
+        let x = best / floor[j];
+        if x > 1.0 {
+            x
+        } else {
+            1.0
+        }
+    };
     let db = |j: usize| -> f64 {
         let best = power[j - 1].max(power[j]).max(power[j + 1]);
         let x = best / floor[j];
@@ -193,20 +205,43 @@ fn family_score(power: &[f64], floor: &[f64], df: f64, t: &Target, shaft_hz: Opt
             0.0
         }
     };
+    // The bin of harmonic h of f0, unless it sits on a shaft harmonic.
+    let bin = |f0: f64, h: usize| -> Option<usize> {
+        let fh = h as f64 * f0;
+        let on_shaft = shaft_hz.is_some_and(|s| {
+            let k = (fh / s).round();
+            k >= 1.0 && (fh - k * s).abs() <= 0.25 * df + 2e-4 * fh
+        });
+        (!on_shaft).then(|| ((fh / df).round() as usize).max(1))
+    };
     let step = 0.5 * df;
     let steps = ((hi - lo) / step).floor() as usize;
-    let mut best = f64::NEG_INFINITY;
+    products.clear();
+    let mut top = 0.0f64;
     for i in 0..=steps {
+        let f0 = lo + i as f64 * step;
+        let mut prod = 1.0;
+        for h in 1..=hs {
+            if let Some(j) = bin(f0, h) {
+                prod *= ratio(j);
+            }
+        }
+        top = top.max(prod);
+        products.push(prod);
+    }
+    // The sums' rounding (relative 1e-15 of scores of a few hundred dB)
+    // is far inside this margin.
+    let near = top * (1.0 - 1e-9);
+    let mut best = f64::NEG_INFINITY;
+    for (i, &prod) in products.iter().enumerate() {
+        if prod < near {
+            continue;
+        }
         let f0 = lo + i as f64 * step;
         let mut total = 0.0;
         for h in 1..=hs {
-            let fh = h as f64 * f0;
-            let on_shaft = shaft_hz.is_some_and(|s| {
-                let k = (fh / s).round();
-                k >= 1.0 && (fh - k * s).abs() <= 0.25 * df + 2e-4 * fh
-            });
-            if !on_shaft {
-                total += db(((fh / df).round() as usize).max(1));
+            if let Some(j) = bin(f0, h) {
+                total += db(j);
             }
         }
         best = best.max(total);
@@ -272,7 +307,7 @@ pub(crate) fn select(
             sc.power.clear();
             sc.power.extend(sc.ses[..usable].iter().map(|c| c.norm_sqr()));
             segment_floor(&sc.power, &mut sc.floor, &mut sc.sort);
-            let score = targets.iter().map(|t| family_score(&sc.power, &sc.floor, df, t, shaft_hz)).fold(f64::NEG_INFINITY, f64::max);
+            let score = targets.iter().map(|t| family_score(&sc.power, &sc.floor, df, t, shaft_hz, &mut sc.products)).fold(f64::NEG_INFINITY, f64::max);
             // Ties go to the wider band (earlier level).
             if best.as_ref().is_none_or(|b| score > b.0) {
                 best = Some((score, Pick { level_index: li, level: level.level, bins: (lo, hi) }));
