@@ -18,7 +18,7 @@
 
 use rustfft::num_complex::Complex;
 
-use super::order::kth_smallest;
+use super::order::{kth_smallest, kth_smallest_near, Sliding};
 use super::rangemax::RangeArgmax;
 
 /// The squared envelope and its spectrum, as the locator reads them.
@@ -87,6 +87,8 @@ pub(crate) struct LocatorScratch {
     /// dB over the floor of the current signal's bins, by bin (NaN: not yet
     /// computed): neighbouring candidates of a comb share their bins.
     bin_db: Vec<f64>,
+    /// The sweep of [`SesView::prefill_floors`].
+    sliding: Sliding,
 }
 
 impl LocatorScratch {
@@ -159,17 +161,21 @@ impl<'a> SesView<'a> {
         } else if let Some(&f) = scratch.floors.get(&(centre, excl)) {
             return f;
         }
-        let half = (centre / 8).max(24).max(3 * excl);
+        let [l, r] = self.neighbourhood(centre, excl);
+        let (left, right) = (&self.power[l.0..l.1], &self.power[r.0..r.1]);
         let hi_lim = self.max_bin.min(self.power.len() - 1);
-        let lo = centre.saturating_sub(half).max(1);
-        let left = if centre > excl { &self.power[lo..(centre - excl).max(lo)] } else { &[][..] };
-        let right = if centre + excl < hi_lim { &self.power[centre + excl + 1..=(centre + half).min(hi_lim)] } else { &[][..] };
         let m = if left.len() + right.len() < 8 {
             // Too close to the edges for a neighbourhood: use the whole usable spectrum.
             let all = &self.power[1..=hi_lim.max(1)];
             kth_smallest(&[all], all.len() / 2, &mut scratch.median)
         } else {
-            kth_smallest(&[left, right], (left.len() + right.len()) / 2, &mut scratch.median)
+            // A neighbouring cell's median (or this cell's at the default
+            // exclusion) is close to this one.
+            let near = [centre, centre.saturating_sub(step), centre + step]
+                .iter()
+                .find_map(|&c| scratch.default_floors.get(c).copied().filter(|f| !f.is_nan()))
+                .map_or(f64::NAN, |f| f * std::f64::consts::LN_2);
+            kth_smallest_near(&[left, right], (left.len() + right.len()) / 2, near, &mut scratch.median)
         };
         let f = (m / std::f64::consts::LN_2).max(f64::MIN_POSITIVE);
         if default {
@@ -194,6 +200,48 @@ impl<'a> SesView<'a> {
         }
         scratch.bin_db[k] = d;
         d
+    }
+
+    /// The bins whose median is the floor at grid centre `centre` leaving
+    /// out ±`excl`: two half-open ranges, either side of the line.
+    fn neighbourhood(&self, centre: usize, excl: usize) -> [(usize, usize); 2] {
+        let half = (centre / 8).max(24).max(3 * excl);
+        let hi_lim = self.max_bin.min(self.power.len() - 1);
+        let lo = centre.saturating_sub(half).max(1);
+        let left = if centre > excl { (lo, (centre - excl).max(lo)) } else { (lo, lo) };
+        let right = if centre + excl < hi_lim { (centre + excl + 1, (centre + half).min(hi_lim) + 1) } else { (hi_lim, hi_lim) };
+        [left, right]
+    }
+
+    /// Computes the default floors of every grid cell of bins `k_lo..=k_hi`
+    /// not yet known, in one sweep: consecutive cells' neighbourhoods are
+    /// almost the same bins, so their medians are updated, not recomputed
+    /// (the values are those [`SesView::floor`] gives).
+    pub(super) fn prefill_floors(&self, k_lo: usize, k_hi: usize, scratch: &mut LocatorScratch) {
+        let k_hi = k_hi.min(self.max_bin.saturating_sub(2)).min(self.power.len().saturating_sub(3));
+        scratch.sliding.reset();
+        let mut k = k_lo.max(1);
+        let mut guess = f64::NAN;
+        while k <= k_hi {
+            let step = ((k / 8).max(24) / 32).max(1);
+            let centre = (k / step) * step + step / 2;
+            k = (k / step + 1) * step;
+            if scratch.default_floors.get(centre).is_some_and(|f| !f.is_nan()) {
+                continue;
+            }
+            let w = self.neighbourhood(centre, Self::exclusion(centre));
+            let n = w[0].1 - w[0].0 + w[1].1 - w[1].0;
+            if n < 8 {
+                continue;
+            }
+            let m = scratch.sliding.kth(self.power, w, n / 2, guess, &mut scratch.median);
+            guess = m;
+            let f = (m / std::f64::consts::LN_2).max(f64::MIN_POSITIVE);
+            if scratch.default_floors.len() <= centre {
+                scratch.default_floors.resize(centre + 1, f64::NAN);
+            }
+            scratch.default_floors[centre] = f;
+        }
     }
 
     /// Sub-bin offset of a peak at bin k (Candan 2011, bias-corrected).

@@ -174,6 +174,19 @@ impl<'a> SesView<'a> {
         let (lo, _, steps) = self.candidates(window)?;
         let step = 0.5 * self.df;
         let stride = comb_harmonics + 2;
+        // The floors these combs read, in one sweep along each term's bins.
+        let top = lo + steps as f64 * step;
+        let sweep = |a: f64, b: f64, scratch: &mut LocatorScratch| {
+            let (ka, kb) = ((a / self.df).floor() as usize, (b / self.df).ceil() as usize);
+            self.prefill_floors(ka.saturating_sub(comb_radius(a, self.df)), kb + comb_radius(b, self.df), scratch);
+        };
+        for h in 1..=comb_harmonics {
+            sweep(h as f64 * lo, h as f64 * top, scratch);
+        }
+        if let Some(fm) = f_mod.filter(|&fm| fm > 0.0) {
+            sweep((lo - fm).max(0.0), (top - fm).max(0.0), scratch);
+            sweep(lo + fm, top + fm, scratch);
+        }
         for i in 0..=steps {
             self.comb_terms(lo + i as f64 * step, comb_harmonics, f_mod, scratch, terms);
         }

@@ -97,6 +97,7 @@ pub(crate) struct SelectScratch {
     floor: Vec<f64>,
     sort: Vec<f64>,
     products: Vec<f64>,
+    ratios: Vec<f64>,
 }
 
 impl SelectScratch {
@@ -157,9 +158,13 @@ fn segment_floor(power: &[f64], floor: &mut Vec<f64>, sort: &mut Vec<f64>) {
         centres.push(((start + end) as f64 / 2.0, (m / std::f64::consts::LN_2).max(f64::MIN_POSITIVE)));
         start = end;
     }
+    // Centres before bin j (as a binary search would count them).
+    let mut i = 0;
     for (j, f) in floor.iter_mut().enumerate() {
         let x = j as f64;
-        let i = centres.partition_point(|c| c.0 < x);
+        while i < centres.len() && centres[i].0 < x {
+            i += 1;
+        }
         *f = match i {
             0 => centres[0].1,
             i if i >= centres.len() => centres[centres.len() - 1].1,
@@ -171,6 +176,17 @@ fn segment_floor(power: &[f64], floor: &mut Vec<f64>, sort: &mut Vec<f64>) {
     }
 }
 
+/// `x.round()` for x ≥ 0, inline where x + 0.5 is exact (1 ≤ x < 2⁵²):
+/// there ⌊x + 0.5⌋ is the rounding half away from zero.
+#[inline]
+fn round(x: f64) -> f64 {
+    if (1.0..4.0e15).contains(&x) {
+        ((x + 0.5) as u64) as f64
+    } else {
+        x.round()
+    }
+}
+
 /// The comb score of one family in one band's SES (see the module docs).
 ///
 /// The best candidate's sum of dB is found from the products of the
@@ -178,7 +194,7 @@ fn segment_floor(power: &[f64], floor: &mut Vec<f64>, sort: &mut Vec<f64>) {
 /// harmonics'): the sums are then taken, in the same order as always, only
 /// for the candidates whose product is within rounding of the largest, so
 /// the score is the one the sums of every candidate give.
-fn family_score(power: &[f64], floor: &[f64], df: f64, t: &Target, shaft_hz: Option<f64>, products: &mut Vec<f64>) -> f64 {
+fn family_score(power: &[f64], floor: &[f64], df: f64, t: &Target, shaft_hz: Option<f64>, products: &mut Vec<f64>, ratios: &mut Vec<f64>) -> f64 {
     let n = power.len();
     let hs = t.harmonics();
     let lo = t.window.lo_hz.max(2.0 * df);
@@ -186,8 +202,12 @@ fn family_score(power: &[f64], floor: &[f64], df: f64, t: &Target, shaft_hz: Opt
     if hi < lo || ((hs as f64 * hi) / df).ceil() as usize + 2 >= n {
         return f64::NEG_INFINITY;
     }
-    // Power over the floor of the strongest of three bins, at least 1.
-    let ratio = |j: usize| -> f64 {
+    // Power over the floor of the strongest of three bins, at least 1, for
+    // every bin a harmonic can reach (in one pass: candidates share bins).
+    let j0 = ((lo / df).floor() as usize).max(1);
+    let j1 = ((hs as f64 * hi) / df).ceil() as usize + 1;
+    ratios.clear();
+    ratios.extend((j0..=j1).map(|j| {
         let best = power[j - 1].max(power[j]).max(power[j + 1]);
         let x = best / floor[j];
         if x > 1.0 {
@@ -195,7 +215,8 @@ fn family_score(power: &[f64], floor: &[f64], df: f64, t: &Target, shaft_hz: Opt
         } else {
             1.0
         }
-    };
+    }));
+    let ratio = |j: usize| ratios[j - j0];
     let db = |j: usize| -> f64 {
         let best = power[j - 1].max(power[j]).max(power[j + 1]);
         let x = best / floor[j];
@@ -209,10 +230,10 @@ fn family_score(power: &[f64], floor: &[f64], df: f64, t: &Target, shaft_hz: Opt
     let bin = |f0: f64, h: usize| -> Option<usize> {
         let fh = h as f64 * f0;
         let on_shaft = shaft_hz.is_some_and(|s| {
-            let k = (fh / s).round();
+            let k = round(fh / s);
             k >= 1.0 && (fh - k * s).abs() <= 0.25 * df + 2e-4 * fh
         });
-        (!on_shaft).then(|| ((fh / df).round() as usize).max(1))
+        (!on_shaft).then(|| (round(fh / df) as usize).max(1))
     };
     let step = 0.5 * df;
     let steps = ((hi - lo) / step).floor() as usize;
@@ -307,7 +328,7 @@ pub(crate) fn select(
             sc.power.clear();
             sc.power.extend(sc.ses[..usable].iter().map(|c| c.norm_sqr()));
             segment_floor(&sc.power, &mut sc.floor, &mut sc.sort);
-            let score = targets.iter().map(|t| family_score(&sc.power, &sc.floor, df, t, shaft_hz, &mut sc.products)).fold(f64::NEG_INFINITY, f64::max);
+            let score = targets.iter().map(|t| family_score(&sc.power, &sc.floor, df, t, shaft_hz, &mut sc.products, &mut sc.ratios)).fold(f64::NEG_INFINITY, f64::max);
             // Ties go to the wider band (earlier level).
             if best.as_ref().is_none_or(|b| score > b.0) {
                 best = Some((score, Pick { level_index: li, level: level.level, bins: (lo, hi) }));
