@@ -342,6 +342,69 @@ pub(crate) fn select(
 mod tests {
     use super::*;
 
+    /// The score as the plain scan gives it: the sum of dB of every candidate.
+    fn plain_score(power: &[f64], floor: &[f64], df: f64, t: &Target, shaft_hz: Option<f64>) -> f64 {
+        let hs = t.harmonics();
+        let lo = t.window.lo_hz.max(2.0 * df);
+        let hi = t.window.hi_hz;
+        if hi < lo || ((hs as f64 * hi) / df).ceil() as usize + 2 >= power.len() {
+            return f64::NEG_INFINITY;
+        }
+        let db = |j: usize| {
+            let x = power[j - 1].max(power[j]).max(power[j + 1]) / floor[j];
+            if x > 1.0 {
+                10.0 * x.log10()
+            } else {
+                0.0
+            }
+        };
+        let step = 0.5 * df;
+        let mut best = f64::NEG_INFINITY;
+        for i in 0..=((hi - lo) / step).floor() as usize {
+            let f0 = lo + i as f64 * step;
+            let mut total = 0.0;
+            for h in 1..=hs {
+                let fh = h as f64 * f0;
+                let on_shaft = shaft_hz.is_some_and(|s| {
+                    let k = (fh / s).round();
+                    k >= 1.0 && (fh - k * s).abs() <= 0.25 * df + 2e-4 * fh
+                });
+                if !on_shaft {
+                    total += db(((fh / df).round() as usize).max(1));
+                }
+            }
+            best = best.max(total);
+        }
+        best - hs as f64 * NOISE_DB_PER_HARMONIC
+    }
+
+    #[test]
+    fn band_scores_equal_the_plain_scan() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha12Rng::seed_from_u64(11);
+        let (mut products, mut ratios) = (Vec::new(), Vec::new());
+        for trial in 0..40 {
+            let n = 6000;
+            let df = [0.1, 0.37, 1.0 / 3.0, 0.25][trial % 4];
+            let mut power: Vec<f64> = (0..n).map(|_| -(1.0 - rng.random::<f64>()).ln()).collect();
+            // Combs of lines, some equal (ties between candidates).
+            let f = rng.random_range(40.0..120.0);
+            for h in 1..8 {
+                let j = (h as f64 * f / df).round() as usize;
+                if j + 1 < n {
+                    power[j] += if trial % 2 == 0 { 50.0 } else { rng.random_range(1.0..500.0) };
+                }
+            }
+            let floor: Vec<f64> = (0..n).map(|j| 1.0 + j as f64 / n as f64).collect();
+            let shaft = (trial % 3 != 0).then(|| rng.random_range(5.0..30.0));
+            for fault in [Fault::Outer, Fault::Ball] {
+                let t = Target { fault, window: Window::relative(f * rng.random_range(0.9..1.1), 0.15) };
+                let got = family_score(&power, &floor, df, &t, shaft, &mut products, &mut ratios);
+                assert_eq!(got.to_bits(), plain_score(&power, &floor, df, &t, shaft).to_bits(), "trial {trial}");
+            }
+        }
+    }
+
     #[test]
     fn clipping_spares_noise_and_a_periodic_train_but_not_a_shock() {
         // Exponential-like noise: nothing clipped.
