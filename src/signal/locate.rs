@@ -99,7 +99,7 @@ impl<'a> SesView<'a> {
     fn comb_terms(&self, f0: f64, count: usize, modulation_hz: Option<f64>, scratch: &mut LocatorScratch, out: &mut Vec<f64>) {
         let mut db_at = |centre: f64| {
             self.best_near(centre, comb_radius(centre, self.df), scratch)
-                .map_or(f64::NAN, |k| 10.0 * (self.power[k] / self.floor(k, scratch)).max(1.0).log10())
+                .map_or(f64::NAN, |k| self.db_over_floor(k, scratch))
         };
         for h in 1..=count {
             out.push(db_at(h as f64 * f0));
@@ -174,6 +174,19 @@ impl<'a> SesView<'a> {
         let (lo, _, steps) = self.candidates(window)?;
         let step = 0.5 * self.df;
         let stride = comb_harmonics + 2;
+        // The floors these combs read, in one sweep along each term's bins.
+        let top = lo + steps as f64 * step;
+        let sweep = |a: f64, b: f64, scratch: &mut LocatorScratch| {
+            let (ka, kb) = ((a / self.df).floor() as usize, (b / self.df).ceil() as usize);
+            self.prefill_floors(ka.saturating_sub(comb_radius(a, self.df)), kb + comb_radius(b, self.df), scratch);
+        };
+        for h in 1..=comb_harmonics {
+            sweep(h as f64 * lo, h as f64 * top, scratch);
+        }
+        if let Some(fm) = f_mod.filter(|&fm| fm > 0.0) {
+            sweep((lo - fm).max(0.0), (top - fm).max(0.0), scratch);
+            sweep(lo + fm, top + fm, scratch);
+        }
         for i in 0..=steps {
             self.comb_terms(lo + i as f64 * step, comb_harmonics, f_mod, scratch, terms);
         }

@@ -28,6 +28,7 @@ use rustfft::{Fft, FftPlanner};
 
 use super::kurtogram::{fast_len, KurtogramPlan};
 use super::diagnosis::Fault;
+use super::order::kth_smallest;
 use super::search::Window;
 
 /// Mean of dB⁺ = 10·log10(max(1, x)) for the largest of three unit
@@ -95,6 +96,8 @@ pub(crate) struct SelectScratch {
     power: Vec<f64>,
     floor: Vec<f64>,
     sort: Vec<f64>,
+    products: Vec<f64>,
+    ratios: Vec<f64>,
 }
 
 impl SelectScratch {
@@ -122,10 +125,7 @@ pub(crate) fn clip_shocks(env: &mut [f64], impacts: f64, sort: &mut Vec<f64>) ->
     }
     let above = (0.5 * impacts).clamp(2.0, m as f64 / 4.0);
     let index = m - 1 - (above as usize).min(m - 1);
-    sort.clear();
-    sort.extend_from_slice(env);
-    let (_, q, _) = sort.select_nth_unstable_by(index, |a, b| a.total_cmp(b));
-    let ceiling = SHOCK_RATIO * *q;
+    let ceiling = SHOCK_RATIO * kth_smallest(&[&*env], index, sort);
     if !(ceiling > 0.0) {
         return 0;
     }
@@ -154,16 +154,17 @@ fn segment_floor(power: &[f64], floor: &mut Vec<f64>, sort: &mut Vec<f64>) {
     let mut start = 1;
     while start < n {
         let end = (start + seg).min(n);
-        sort.clear();
-        sort.extend_from_slice(&power[start..end]);
-        let mid = sort.len() / 2;
-        let (_, m, _) = sort.select_nth_unstable_by(mid, |a, b| a.total_cmp(b));
-        centres.push(((start + end) as f64 / 2.0, (*m / std::f64::consts::LN_2).max(f64::MIN_POSITIVE)));
+        let m = kth_smallest(&[&power[start..end]], (end - start) / 2, sort);
+        centres.push(((start + end) as f64 / 2.0, (m / std::f64::consts::LN_2).max(f64::MIN_POSITIVE)));
         start = end;
     }
+    // Centres before bin j (as a binary search would count them).
+    let mut i = 0;
     for (j, f) in floor.iter_mut().enumerate() {
         let x = j as f64;
-        let i = centres.partition_point(|c| c.0 < x);
+        while i < centres.len() && centres[i].0 < x {
+            i += 1;
+        }
         *f = match i {
             0 => centres[0].1,
             i if i >= centres.len() => centres[centres.len() - 1].1,
@@ -175,8 +176,25 @@ fn segment_floor(power: &[f64], floor: &mut Vec<f64>, sort: &mut Vec<f64>) {
     }
 }
 
+/// `x.round()` for x ≥ 0, inline where x + 0.5 is exact (1 ≤ x < 2⁵²):
+/// there ⌊x + 0.5⌋ is the rounding half away from zero.
+#[inline]
+fn round(x: f64) -> f64 {
+    if (1.0..4.0e15).contains(&x) {
+        ((x + 0.5) as u64) as f64
+    } else {
+        x.round()
+    }
+}
+
 /// The comb score of one family in one band's SES (see the module docs).
-fn family_score(power: &[f64], floor: &[f64], df: f64, t: &Target, shaft_hz: Option<f64>) -> f64 {
+///
+/// The best candidate's sum of dB is found from the products of the
+/// harmonics' power ratios (one logarithm per candidate fewer than the
+/// harmonics'): the sums are then taken, in the same order as always, only
+/// for the candidates whose product is within rounding of the largest, so
+/// the score is the one the sums of every candidate give.
+fn family_score(power: &[f64], floor: &[f64], df: f64, t: &Target, shaft_hz: Option<f64>, products: &mut Vec<f64>, ratios: &mut Vec<f64>) -> f64 {
     let n = power.len();
     let hs = t.harmonics();
     let lo = t.window.lo_hz.max(2.0 * df);
@@ -184,6 +202,21 @@ fn family_score(power: &[f64], floor: &[f64], df: f64, t: &Target, shaft_hz: Opt
     if hi < lo || ((hs as f64 * hi) / df).ceil() as usize + 2 >= n {
         return f64::NEG_INFINITY;
     }
+    // Power over the floor of the strongest of three bins, at least 1, for
+    // every bin a harmonic can reach (in one pass: candidates share bins).
+    let j0 = ((lo / df).floor() as usize).max(1);
+    let j1 = ((hs as f64 * hi) / df).ceil() as usize + 1;
+    ratios.clear();
+    ratios.extend((j0..=j1).map(|j| {
+        let best = power[j - 1].max(power[j]).max(power[j + 1]);
+        let x = best / floor[j];
+        if x > 1.0 {
+            x
+        } else {
+            1.0
+        }
+    }));
+    let ratio = |j: usize| ratios[j - j0];
     let db = |j: usize| -> f64 {
         let best = power[j - 1].max(power[j]).max(power[j + 1]);
         let x = best / floor[j];
@@ -193,20 +226,43 @@ fn family_score(power: &[f64], floor: &[f64], df: f64, t: &Target, shaft_hz: Opt
             0.0
         }
     };
+    // The bin of harmonic h of f0, unless it sits on a shaft harmonic.
+    let bin = |f0: f64, h: usize| -> Option<usize> {
+        let fh = h as f64 * f0;
+        let on_shaft = shaft_hz.is_some_and(|s| {
+            let k = round(fh / s);
+            k >= 1.0 && (fh - k * s).abs() <= 0.25 * df + 2e-4 * fh
+        });
+        (!on_shaft).then(|| (round(fh / df) as usize).max(1))
+    };
     let step = 0.5 * df;
     let steps = ((hi - lo) / step).floor() as usize;
-    let mut best = f64::NEG_INFINITY;
+    products.clear();
+    let mut top = 0.0f64;
     for i in 0..=steps {
+        let f0 = lo + i as f64 * step;
+        let mut prod = 1.0;
+        for h in 1..=hs {
+            if let Some(j) = bin(f0, h) {
+                prod *= ratio(j);
+            }
+        }
+        top = top.max(prod);
+        products.push(prod);
+    }
+    // The sums' rounding (relative 1e-15 of scores of a few hundred dB)
+    // is far inside this margin.
+    let near = top * (1.0 - 1e-9);
+    let mut best = f64::NEG_INFINITY;
+    for (i, &prod) in products.iter().enumerate() {
+        if prod < near {
+            continue;
+        }
         let f0 = lo + i as f64 * step;
         let mut total = 0.0;
         for h in 1..=hs {
-            let fh = h as f64 * f0;
-            let on_shaft = shaft_hz.is_some_and(|s| {
-                let k = (fh / s).round();
-                k >= 1.0 && (fh - k * s).abs() <= 0.25 * df + 2e-4 * fh
-            });
-            if !on_shaft {
-                total += db(((fh / df).round() as usize).max(1));
+            if let Some(j) = bin(f0, h) {
+                total += db(j);
             }
         }
         best = best.max(total);
@@ -272,7 +328,7 @@ pub(crate) fn select(
             sc.power.clear();
             sc.power.extend(sc.ses[..usable].iter().map(|c| c.norm_sqr()));
             segment_floor(&sc.power, &mut sc.floor, &mut sc.sort);
-            let score = targets.iter().map(|t| family_score(&sc.power, &sc.floor, df, t, shaft_hz)).fold(f64::NEG_INFINITY, f64::max);
+            let score = targets.iter().map(|t| family_score(&sc.power, &sc.floor, df, t, shaft_hz, &mut sc.products, &mut sc.ratios)).fold(f64::NEG_INFINITY, f64::max);
             // Ties go to the wider band (earlier level).
             if best.as_ref().is_none_or(|b| score > b.0) {
                 best = Some((score, Pick { level_index: li, level: level.level, bins: (lo, hi) }));
@@ -285,6 +341,69 @@ pub(crate) fn select(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The score as the plain scan gives it: the sum of dB of every candidate.
+    fn plain_score(power: &[f64], floor: &[f64], df: f64, t: &Target, shaft_hz: Option<f64>) -> f64 {
+        let hs = t.harmonics();
+        let lo = t.window.lo_hz.max(2.0 * df);
+        let hi = t.window.hi_hz;
+        if hi < lo || ((hs as f64 * hi) / df).ceil() as usize + 2 >= power.len() {
+            return f64::NEG_INFINITY;
+        }
+        let db = |j: usize| {
+            let x = power[j - 1].max(power[j]).max(power[j + 1]) / floor[j];
+            if x > 1.0 {
+                10.0 * x.log10()
+            } else {
+                0.0
+            }
+        };
+        let step = 0.5 * df;
+        let mut best = f64::NEG_INFINITY;
+        for i in 0..=((hi - lo) / step).floor() as usize {
+            let f0 = lo + i as f64 * step;
+            let mut total = 0.0;
+            for h in 1..=hs {
+                let fh = h as f64 * f0;
+                let on_shaft = shaft_hz.is_some_and(|s| {
+                    let k = (fh / s).round();
+                    k >= 1.0 && (fh - k * s).abs() <= 0.25 * df + 2e-4 * fh
+                });
+                if !on_shaft {
+                    total += db(((fh / df).round() as usize).max(1));
+                }
+            }
+            best = best.max(total);
+        }
+        best - hs as f64 * NOISE_DB_PER_HARMONIC
+    }
+
+    #[test]
+    fn band_scores_equal_the_plain_scan() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha12Rng::seed_from_u64(11);
+        let (mut products, mut ratios) = (Vec::new(), Vec::new());
+        for trial in 0..40 {
+            let n = 6000;
+            let df = [0.1, 0.37, 1.0 / 3.0, 0.25][trial % 4];
+            let mut power: Vec<f64> = (0..n).map(|_| -(1.0 - rng.random::<f64>()).ln()).collect();
+            // Combs of lines, some equal (ties between candidates).
+            let f = rng.random_range(40.0..120.0);
+            for h in 1..8 {
+                let j = (h as f64 * f / df).round() as usize;
+                if j + 1 < n {
+                    power[j] += if trial % 2 == 0 { 50.0 } else { rng.random_range(1.0..500.0) };
+                }
+            }
+            let floor: Vec<f64> = (0..n).map(|j| 1.0 + j as f64 / n as f64).collect();
+            let shaft = (trial % 3 != 0).then(|| rng.random_range(5.0..30.0));
+            for fault in [Fault::Outer, Fault::Ball] {
+                let t = Target { fault, window: Window::relative(f * rng.random_range(0.9..1.1), 0.15) };
+                let got = family_score(&power, &floor, df, &t, shaft, &mut products, &mut ratios);
+                assert_eq!(got.to_bits(), plain_score(&power, &floor, df, &t, shaft).to_bits(), "trial {trial}");
+            }
+        }
+    }
 
     #[test]
     fn clipping_spares_noise_and_a_periodic_train_but_not_a_shock() {
