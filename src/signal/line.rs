@@ -18,7 +18,7 @@
 
 use rustfft::num_complex::Complex;
 
-use super::order::{kth_smallest, kth_smallest_near, Sliding};
+use super::quantile::{kth_smallest, kth_smallest_near, Sliding};
 use super::rangemax::RangeArgmax;
 
 /// The squared envelope and its spectrum, as the locator reads them.

@@ -26,7 +26,7 @@ pub mod kurtogram;
 pub mod line;
 pub mod locate;
 pub mod notch;
-pub mod order;
+pub mod quantile;
 pub mod plot;
 pub mod rangemax;
 pub mod report;

@@ -28,7 +28,7 @@ use rustfft::{Fft, FftPlanner};
 
 use super::kurtogram::{fast_len, KurtogramPlan};
 use super::diagnosis::Fault;
-use super::order::kth_smallest;
+use super::quantile::kth_smallest;
 use super::search::Window;
 
 /// Mean of dB⁺ = 10·log10(max(1, x)) for the largest of three unit
