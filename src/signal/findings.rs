@@ -30,6 +30,8 @@ pub(super) fn locate(view: &SesView, f: &FaultFrequencies, search: &Search, s: &
     if kinematic {
         diagnosis::mark_shaft_harmonics(&mut families, f.shaft_hz, view.df);
     }
+    let shaft_hz = kinematic.then_some(f.shaft_hz);
+    retrack(view, &targets, &mut families, None, shaft_hz, s, scratch);
     diagnosis::resolve(&mut families, view.df);
     // A second fault: with the strongest family accepted and kept as it is,
     // the others are located again among the lines it does not explain (its
@@ -56,6 +58,9 @@ pub(super) fn locate(view: &SesView, f: &FaultFrequencies, search: &Search, s: &
                 fam
             })
             .collect();
+        // Tracked on the whole record's envelope, the first's pattern then
+        // taken out of the resampled spectrum.
+        retrack(view, &targets, &mut others, Some(&first), shaft_hz, s, scratch);
         for fam in others.iter_mut() {
             diagnosis::claim(&first, fam, view.df);
         }
@@ -128,6 +133,36 @@ pub(super) fn locate(view: &SesView, f: &FaultFrequencies, search: &Search, s: &
     report.diagnosis = diagnosis;
     report.detected = detected;
     report.evidence = evidence;
+}
+
+/// Every family that its lines at the record's resolution do not show is
+/// located again in the spectrum order-tracked on its own rate
+/// ([`super::order`]: a wandering rate spreads each line over many bins),
+/// and the better-scoring of the two is kept.
+fn retrack(
+    view: &SesView,
+    targets: &[(Fault, &Window, Option<(&'static str, f64, usize)>)],
+    families: &mut [Family],
+    without: Option<&Family>,
+    shaft_hz: Option<f64>,
+    s: &LocatorSettings,
+    scratch: &mut LocatorScratch,
+) {
+    for fam in families.iter_mut() {
+        diagnosis::score(std::slice::from_mut(fam));
+        if fam.score >= s.min_score {
+            continue;
+        }
+        let Some(&(_, window, modulation)) = targets.iter().find(|t| t.0 == fam.fault) else { continue };
+        let Some(mut tracked) = view.family_tracked(fam, window, modulation, without, s, scratch) else { continue };
+        if let Some(shaft) = shaft_hz {
+            diagnosis::mark_shaft_harmonics(std::slice::from_mut(&mut tracked), shaft, view.df);
+        }
+        diagnosis::score(std::slice::from_mut(&mut tracked));
+        if tracked.score > fam.score {
+            *fam = tracked;
+        }
+    }
 }
 
 pub(super) fn peak(label: &str, harmonic: u32, sideband: i32, l: &Line, expected_hz: Option<f64>) -> Peak {

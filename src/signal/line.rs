@@ -83,6 +83,8 @@ pub(crate) struct LocatorScratch {
     argmax: RangeArgmax,
     /// The family searches' comb terms (a buffer reused from search to search).
     pub(super) comb_terms: Vec<f64>,
+    /// Plans of the order-tracked spectra.
+    pub(super) order: super::order::OrderScratch,
 }
 
 impl LocatorScratch {

@@ -162,6 +162,59 @@ impl<'a> SesView<'a> {
         self.measure_family(fault, window, modulation, choice, s, scratch)
     }
 
+    /// `plain` (located in this view) located again in the spectrum order-
+    /// tracked on its reference line ([`super::order`]): the stronger of
+    /// its first two harmonics (2 × BSF for balls), whose breadth sets how
+    /// fast the phase is followed. The reference keeps its measure from this
+    /// view, since tracking makes it coherent whatever it holds; the search
+    /// counts the positions of `window` as here. `without`: an accepted
+    /// family whose pattern is taken out first. `None`: no significant
+    /// reference, or not trackable.
+    /// Leaves `scratch` reset (its floors are of whichever view came last).
+    pub fn family_tracked(
+        &self,
+        plain: &Family,
+        window: &Window,
+        modulation: Option<(&'static str, f64, usize)>,
+        without: Option<&Family>,
+        s: &LocatorSettings,
+        scratch: &mut LocatorScratch,
+    ) -> Option<Family> {
+        let ri = if plain.fault == Fault::Ball {
+            1
+        } else {
+            (0..plain.harmonics.len().min(2)).max_by(|&a, &b| plain.harmonics[a].snr_db.total_cmp(&plain.harmonics[b].snr_db))?
+        };
+        // Only a line that shows already gives a phase to follow (a noise
+        // bin's phase is noise, and the envelope resampled on it smears every
+        // other line of the record), only a line of the family's own (not on
+        // a shaft harmonic), and only a broad one: a line within a bin or
+        // so of its peak has no wander to follow.
+        let reference = *plain.harmonics.get(ri).filter(|l| l.significant() && l.width_bins > 1 && plain.owns(ri))?;
+        let order = ri + 1;
+        let f0 = reference.freq_hz / order as f64;
+        let spacing = modulation.map_or(f0, |m| m.1.min(f0));
+        let breadth = (reference.width_bins as f64 + 0.5) * self.df;
+        let mut order_scratch = std::mem::take(&mut scratch.order);
+        let resampled = self.order_tracked(reference.freq_hz, breadth, spacing, &mut order_scratch);
+        scratch.order = order_scratch;
+        let r = resampled?;
+        let view = SesView { complex: &r.complex, power: &r.power, envelope: &r.envelope, ..*self };
+        scratch.reset();
+        // Beside an accepted family, that family's pattern is taken out of
+        // the resampled spectrum too, as out of the record's.
+        let notched = without.map(|first| super::notch::without_family(&view, first, scratch));
+        let view = SesView { power: notched.as_deref().unwrap_or(&r.power), ..view };
+        scratch.reset();
+        let choice = view.best_near(r.reference_hz, 1, scratch).map(|k| (order, k));
+        let mut fam = view.measure_family(plain.fault, window, modulation, choice, s, scratch);
+        scratch.reset();
+        if fam.harmonics.len() > ri {
+            fam.harmonics[ri] = reference;
+        }
+        Some(fam)
+    }
+
     /// The defining line (order, bin) of the family in `window`: the
     /// fundamental with the best comb, then its fundamental's or second
     /// harmonic's bin.

@@ -11,7 +11,8 @@
 //! [`rangemax`] (the strongest bin of a window in O(1)),
 //! [`tracker`] (its mean frequency by phase tracking), [`locate`] (each
 //! fault's family of lines), [`diagnosis`] (which families are present),
-//! [`notch`] (the SES without an accepted family, for a second one);
+//! [`notch`] (the SES without an accepted family, for a second one),
+//! [`order`] (the SES at uniform phase of a fault's wandering rate);
 //! [`input`] (CSV, .npy, WAV), [`synth`] (test signals with known truth),
 //! [`plot`] (SES plots).
 
@@ -25,6 +26,7 @@ pub mod kurtogram;
 pub mod line;
 pub mod locate;
 pub mod notch;
+pub mod order;
 pub mod plot;
 pub mod rangemax;
 pub mod report;

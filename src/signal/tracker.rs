@@ -145,7 +145,7 @@ impl<'a> SesView<'a> {
 /// Sums of e[n]·exp(−i2πf n/fs) over `blocks` consecutive sub-blocks.
 /// Four interleaved phasors keep the recurrence off the critical path; each
 /// sub-block restarts from an exact phasor so rounding cannot accumulate.
-fn sub_block_sums(e: &[f64], fs: f64, f: f64, blocks: usize, out: &mut Vec<Complex<f64>>) {
+pub(super) fn sub_block_sums(e: &[f64], fs: f64, f: f64, blocks: usize, out: &mut Vec<Complex<f64>>) {
     let m = e.len();
     let theta = -std::f64::consts::TAU * f / fs;
     let rot4 = Complex::from_polar(1.0, 4.0 * theta);
