@@ -183,7 +183,7 @@ impl<'a> SesView<'a> {
         let ri = if plain.fault == Fault::Ball {
             1
         } else {
-            (0..plain.harmonics.len().min(2)).max_by(|&a, &b| plain.harmonics[a].snr_db.total_cmp(&plain.harmonics[b].snr_db))?
+            (0..plain.harmonics.len().min(2)).max_by(|&a, &b| plain.harmonics[a].excess_db.total_cmp(&plain.harmonics[b].excess_db))?
         };
         // Only a line that shows already gives a phase to follow (a noise
         // bin's phase is noise, and the envelope resampled on it smears every
