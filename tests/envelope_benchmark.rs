@@ -52,6 +52,27 @@ fn benchmark_subset() {
     assert!(s.jittered_median_rel <= 5e-4, "jittered trains: median error {:.4} %", 100.0 * s.jittered_median_rel);
 }
 
+/// A wandering train that its lines at the record's resolution do not show
+/// is found in the envelope order-tracked on its own rate: evaluation record
+/// 109, an outer race at +10 dB with a 2 % RMS rate wander (BPFO about 37 Hz,
+/// harmonic h spread over ± 2.8 h %), which the chain called `none` without
+/// the tracking. Its BPFO is the tracked phase's mean rate: 0.5 % above the
+/// realised one, the phase of windows short enough to follow the wander
+/// walking with their noise (the reference line is just significant).
+#[test]
+fn wandering_rate_found_by_order_tracking() {
+    use ballpass::signal::envelope::{Analyzer, Fault};
+    let case = bench::draw(bench::EVALUATION_SET, 109, false);
+    assert_eq!((case.factor("class"), case.factor("timing")), ("outer", "wander 2%"));
+    let rec = case.spec.generate();
+    let r = Analyzer::new(rec.signal.len(), case.spec.fs, config()).unwrap().analyze(&rec.signal, &bench::faults(&rec)).unwrap();
+    assert_eq!(r.detected, vec![Fault::Outer], "{:#?}", r.evidence);
+    assert!(r.evidence.iter().any(|e| e.starts_with("outer:") && e.contains("order-tracked")), "{:#?}", r.evidence);
+    let located = r.located.as_ref().unwrap().bpfo.freq_hz;
+    let truth = rec.truth[0].realised_hz;
+    assert!((located / truth - 1.0).abs() < 1e-2, "BPFO {located:.4} Hz, realised mean rate {truth:.4} Hz");
+}
+
 #[test]
 #[ignore]
 fn benchmark_full() {

@@ -229,6 +229,7 @@ pub(crate) fn diagnose(families: &[Family], min_score: f64, min_second_score: f6
         let claimed = if claimed.is_empty() { String::new() } else { format!("; lines explained by another fault: {}", claimed.join(", ")) };
         let shaft: Vec<String> = f.at_shaft.iter().enumerate().filter(|(_, &a)| a).map(|(i, _)| format!("{}×", i + 1)).collect();
         let claimed = if shaft.is_empty() { claimed } else { format!("{claimed}; on shaft harmonics: {}", shaft.join(", ")) };
+        let claimed = if f.order_tracked { format!("{claimed}; order-tracked on its own rate (frequencies: the mean rate's)") } else { claimed };
         evidence.push(format!(
             "{}: {} at {:.3} Hz (expected {:.3} Hz, {:+.2} %); significant harmonics [{}]{sides}{claimed}; score {:.1}",
             f.fault.name(),

@@ -46,6 +46,8 @@ pub(crate) struct Family {
     /// The modulation's frequency (shaft for the inner race, FTF for balls).
     pub modulation_hz: Option<f64>,
     pub score: f64,
+    /// Located in the envelope order-tracked on its own rate ([`super::order`]).
+    pub order_tracked: bool,
 }
 
 impl Family {
@@ -212,6 +214,7 @@ impl<'a> SesView<'a> {
         if fam.harmonics.len() > ri {
             fam.harmonics[ri] = reference;
         }
+        fam.order_tracked = true;
         Some(fam)
     }
 
@@ -277,6 +280,7 @@ impl<'a> SesView<'a> {
             modulation_label: modulation.map(|m| m.0).unwrap_or(""),
             modulation_hz: modulation.map(|m| m.1),
             score: 0.0,
+            order_tracked: false,
         };
         let (Some((order, k)), Some((lo, hi, _))) = (choice, self.candidates(window)) else { return family };
         let f_mod = modulation.map(|m| m.1);

@@ -145,6 +145,7 @@ mod tests {
             modulation_label: "",
             modulation_hz: None,
             score: 50.0,
+            order_tracked: false,
         };
         let mut scratch = LocatorScratch::default();
         let out = without_family(&view, &fam, &mut scratch);
