@@ -89,6 +89,8 @@ pub(crate) struct LocatorScratch {
     bin_db: Vec<f64>,
     /// The sweep of [`SesView::prefill_floors`].
     sliding: Sliding,
+    /// Plans of the order-tracked spectra.
+    pub(super) order: super::order::OrderScratch,
 }
 
 impl LocatorScratch {

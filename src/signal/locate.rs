@@ -46,6 +46,8 @@ pub(crate) struct Family {
     /// The modulation's frequency (shaft for the inner race, FTF for balls).
     pub modulation_hz: Option<f64>,
     pub score: f64,
+    /// Located in the envelope order-tracked on its own rate ([`super::order`]).
+    pub order_tracked: bool,
 }
 
 impl Family {
@@ -162,6 +164,60 @@ impl<'a> SesView<'a> {
         self.measure_family(fault, window, modulation, choice, s, scratch)
     }
 
+    /// `plain` (located in this view) located again in the spectrum order-
+    /// tracked on its reference line ([`super::order`]): the stronger of
+    /// its first two harmonics (2 × BSF for balls), whose breadth sets how
+    /// fast the phase is followed. The reference keeps its measure from this
+    /// view, since tracking makes it coherent whatever it holds; the search
+    /// counts the positions of `window` as here. `without`: an accepted
+    /// family whose pattern is taken out first. `None`: no significant
+    /// reference, or not trackable.
+    /// Leaves `scratch` reset (its floors are of whichever view came last).
+    pub fn family_tracked(
+        &self,
+        plain: &Family,
+        window: &Window,
+        modulation: Option<(&'static str, f64, usize)>,
+        without: Option<&Family>,
+        s: &LocatorSettings,
+        scratch: &mut LocatorScratch,
+    ) -> Option<Family> {
+        let ri = if plain.fault == Fault::Ball {
+            1
+        } else {
+            (0..plain.harmonics.len().min(2)).max_by(|&a, &b| plain.harmonics[a].excess_db.total_cmp(&plain.harmonics[b].excess_db))?
+        };
+        // Only a line that shows already gives a phase to follow (a noise
+        // bin's phase is noise, and the envelope resampled on it smears every
+        // other line of the record), only a line of the family's own (not on
+        // a shaft harmonic), and only a broad one: a line within a bin or
+        // so of its peak has no wander to follow.
+        let reference = *plain.harmonics.get(ri).filter(|l| l.significant() && l.width_bins > 1 && plain.owns(ri))?;
+        let order = ri + 1;
+        let f0 = reference.freq_hz / order as f64;
+        let spacing = modulation.map_or(f0, |m| m.1.min(f0));
+        let breadth = (reference.width_bins as f64 + 0.5) * self.df;
+        let mut order_scratch = std::mem::take(&mut scratch.order);
+        let resampled = self.order_tracked(reference.freq_hz, breadth, spacing, &mut order_scratch);
+        scratch.order = order_scratch;
+        let r = resampled?;
+        let view = SesView { complex: &r.complex, power: &r.power, envelope: &r.envelope, ..*self };
+        scratch.reset();
+        // Beside an accepted family, that family's pattern is taken out of
+        // the resampled spectrum too, as out of the record's.
+        let notched = without.map(|first| super::notch::without_family(&view, first, scratch));
+        let view = SesView { power: notched.as_deref().unwrap_or(&r.power), ..view };
+        scratch.reset();
+        let choice = view.best_near(r.reference_hz, 1, scratch).map(|k| (order, k));
+        let mut fam = view.measure_family(plain.fault, window, modulation, choice, s, scratch);
+        scratch.reset();
+        if fam.harmonics.len() > ri {
+            fam.harmonics[ri] = reference;
+        }
+        fam.order_tracked = true;
+        Some(fam)
+    }
+
     /// The defining line (order, bin) of the family in `window`: the
     /// fundamental with the best comb, then its fundamental's or second
     /// harmonic's bin.
@@ -237,6 +293,7 @@ impl<'a> SesView<'a> {
             modulation_label: modulation.map(|m| m.0).unwrap_or(""),
             modulation_hz: modulation.map(|m| m.1),
             score: 0.0,
+            order_tracked: false,
         };
         let (Some((order, k)), Some((lo, hi, _))) = (choice, self.candidates(window)) else { return family };
         let f_mod = modulation.map(|m| m.1);

@@ -8,11 +8,12 @@
 //! [`kurtogram`] (the most impulsive band), [`whiten`] (cepstral pre-whitening),
 //! [`findings`] (fault-frequency location and diagnosis, into the report):
 //! [`line`] (one line's floor, sub-bin frequency and significance),
-//! [`rangemax`] (the strongest bin of a window in O(1)), [`order`] (medians
+//! [`rangemax`] (the strongest bin of a window in O(1)), [`quantile`] (medians
 //! and quantiles of many bins),
 //! [`tracker`] (its mean frequency by phase tracking), [`locate`] (each
 //! fault's family of lines), [`diagnosis`] (which families are present),
-//! [`notch`] (the SES without an accepted family, for a second one);
+//! [`notch`] (the SES without an accepted family, for a second one),
+//! [`order`] (the SES at uniform phase of a fault's wandering rate);
 //! [`input`] (CSV, .npy, WAV), [`synth`] (test signals with known truth),
 //! [`plot`] (SES plots).
 
@@ -26,6 +27,7 @@ pub mod kurtogram;
 pub mod line;
 pub mod locate;
 pub mod notch;
+pub mod order;
 pub mod quantile;
 pub mod plot;
 pub mod rangemax;
