@@ -105,6 +105,12 @@ fn ball_spall_strikes_both_races_at_twice_the_spin_frequency() {
     let bsf = out.summary.bsf_hz_kinematic;
     println!("ball spall: impact rate {:.2} Hz vs 2 × BSF = {:.2} Hz", st.impact_rate_hz, 2.0 * bsf);
     assert!((st.impact_rate_hz - 2.0 * bsf).abs() / (2.0 * bsf) < 0.02);
+    // The model's BSF for every run, from the balls' spin: the spalled
+    // ball's strikes on one race come once per turn of its roll angle.
+    let spin = out.summary.bsf_hz_dynamic.expect("the f64 path keeps the roll angles' turns");
+    let strike = 1.0 / st.same_ball_period_s;
+    println!("BSF from the spin {spin:.3} Hz, from the strikes on one race {strike:.3} Hz");
+    assert!((spin - strike).abs() / strike < 2.0 * ballpass::sim::analysis::SPIN_TO_STRIKE, "spin {spin} vs strikes {strike}");
 }
 
 #[test]

@@ -170,7 +170,7 @@ fn run_all(sims: Vec<Sim>) {
 }
 
 #[test]
-#[ignore = "a validation (about 2 min on 2 shared cores): 32 of 37 simulated cases right today — four spalls called none on 0.1 s records (500 N axial load, 0.2 mm wide spalls), an inner spall called ball; run it with --ignored"]
+#[ignore = "a validation (about 2 min on 2 shared cores): 33 of 37 simulated cases right today — four spalls called none on 0.1 s records (500 N axial load, 0.2 mm wide spalls); run it with --ignored"]
 fn simulated_defects_are_diagnosed_and_located_within_0_1_percent() {
     let mut sims = default_ensemble();
     for rpm in [3000.0, 9000.0, 15000.0] {

@@ -180,6 +180,8 @@ pub fn run_chunk(
             let rms = ((t.signal_y.iter().chain(&t.signal_z).map(|a| (*a as f64) * (*a as f64)).sum::<f64>()) / (2 * n_out).max(1) as f64).sqrt();
             let stats = WindowStats {
                 orbit_speeds: orbit,
+                // The kernels keep the roll angle wrapped, not its turns.
+                spin_speeds: Vec::new(),
                 cage_speed: (c1 - c0) / window,
                 inner_angle: sum(0),
                 outer_angle: sum(1),

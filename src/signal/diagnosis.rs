@@ -89,9 +89,10 @@ fn on_pattern(fam: &Family, l: &Line, df: f64) -> bool {
 /// `orders` modulation orders.
 pub(crate) fn explains_hz(fam: &Family, f: f64, tol: f64, orders: i32) -> bool {
     let f0 = fam.fundamental_hz;
-    let orders = if fam.modulation_hz.is_some() { orders } else { 0 };
+    let modulation = fam.modulation_hz.or(fam.pattern_modulation_hz);
+    let orders = if modulation.is_some() { orders } else { 0 };
     (-orders..=orders).any(|m| {
-        let g = f - m as f64 * fam.modulation_hz.unwrap_or(0.0);
+        let g = f - m as f64 * modulation.unwrap_or(0.0);
         let k = (g / f0).round();
         k >= 1.0 && (g - k * f0).abs() <= tol
     })
@@ -131,7 +132,13 @@ fn explained_evidence(fam: &Family, other: &Family, df: f64) -> f64 {
 /// outer-race train and a ball alias at BPFO / 2 explain each other's lines
 /// alike, and the richer comb of its own (the outer race's) wins. A second
 /// fault keeps the lines that are not on the first's pattern.
-pub(crate) fn resolve(families: &mut [Family], df: f64) {
+///
+/// With the model's windows (`model`), both expected values of such a pair
+/// are the model's own lines, and one can lie on the other (a ball sliding
+/// on its inner contact at low friction spins at 2 × BSF = BPFO within
+/// 10⁻⁴): nearness then says nothing, and the richer comb of its own wins
+/// (the ball alias lacks its odd lines), nearness deciding only a tie.
+pub(crate) fn resolve(families: &mut [Family], df: f64, model: bool) {
     score(families);
     let mut open: Vec<usize> = (0..families.len()).filter(|&i| families[i].score > 0.0).collect();
     while !open.is_empty() {
@@ -154,7 +161,14 @@ pub(crate) fn resolve(families: &mut [Family], df: f64) {
             .iter()
             .copied()
             .filter(|&b| b == best || mutual(best, b))
-            .min_by(|&a, &b| families[a].deviation().abs().total_cmp(&families[b].deviation().abs()))
+            .min_by(|&a, &b| {
+                let nearer = families[a].deviation().abs().total_cmp(&families[b].deviation().abs());
+                if model {
+                    families[b].own_harmonics().cmp(&families[a].own_harmonics()).then(nearer)
+                } else {
+                    nearer
+                }
+            })
             .unwrap_or(best);
         open.retain(|&i| i != pick);
         let accepted = families[pick].clone();

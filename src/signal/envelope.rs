@@ -293,6 +293,7 @@ impl Analyzer {
             false_alarm: self.cfg.false_alarm,
             min_score: self.cfg.min_score,
             min_second_score: self.cfg.min_second_score,
+            model_windows: false,
         }
     }
 

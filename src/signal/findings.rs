@@ -13,26 +13,32 @@ use super::search::{Search, SearchSource, Window};
 pub(super) fn locate(view: &SesView, f: &FaultFrequencies, search: &Search, s: &LocatorSettings, scratch: &mut LocatorScratch, report: &mut Report) {
     let ftf = view.single(&search.ftf, s, scratch);
     let shaft = view.single(&search.shaft, s, scratch);
-    // Ball sidebands sit at ±FTF: the located one if it shows, else the expected one.
-    let (ftf_hz, ftf_r) = match ftf {
-        Some(l) if l.significant() => (l.freq_hz, 2),
-        _ => (search.ftf.expected_hz, 2 + (0.05 * search.ftf.expected_hz / view.df).ceil() as usize),
-    };
+    // Ball sidebands sit at ±FTF.
+    let (ftf_hz, ftf_r) = search.ball_modulation(ftf.as_ref(), view.df);
     let targets = [
         (Fault::Outer, &search.bpfo, None),
         (Fault::Inner, &search.bpfi, Some(("shaft", f.shaft_hz, 2))),
         (Fault::Ball, &search.bsf, Some(("FTF", ftf_hz, ftf_r))),
     ];
     let kinematic = search.source == SearchSource::Kinematic;
+    let s = &LocatorSettings { model_windows: !kinematic, ..*s };
     // The comb-term buffer leaves the scratch while the searches borrow both.
     let mut terms = std::mem::take(&mut scratch.comb_terms);
-    let mut families: Vec<Family> = targets.iter().map(|&(fault, window, modulation)| view.family(fault, window, modulation, s, scratch, &mut terms)).collect();
+    // With the model's cage line, an outer-race train's ±FTF sidebands are its own.
+    let outer_pattern = search.ftf_predicted.map(|p| p.hz);
+    let with_pattern = |mut fam: Family| {
+        if fam.fault == Fault::Outer {
+            fam.pattern_modulation_hz = outer_pattern;
+        }
+        fam
+    };
+    let mut families: Vec<Family> = targets.iter().map(|&(fault, window, modulation)| with_pattern(view.family(fault, window, modulation, s, scratch, &mut terms))).collect();
     if kinematic {
         diagnosis::mark_shaft_harmonics(&mut families, f.shaft_hz, view.df);
     }
     let shaft_hz = kinematic.then_some(f.shaft_hz);
     retrack(view, &targets, &mut families, None, shaft_hz, s, scratch);
-    diagnosis::resolve(&mut families, view.df);
+    diagnosis::resolve(&mut families, view.df, !kinematic);
     // A second fault: with the strongest family accepted and kept as it is,
     // the others are located again among the lines it does not explain (its
     // comb can capture another family's candidate fundamental, whose own
@@ -51,7 +57,7 @@ pub(super) fn locate(view: &SesView, f: &FaultFrequencies, search: &Search, s: &
             .iter()
             .filter(|t| t.0 != first.fault)
             .map(|&(fault, window, modulation)| {
-                let mut fam = rest.family(fault, window, modulation, s, scratch, &mut terms);
+                let mut fam = with_pattern(rest.family(fault, window, modulation, s, scratch, &mut terms));
                 if kinematic {
                     diagnosis::mark_shaft_harmonics(std::slice::from_mut(&mut fam), f.shaft_hz, view.df);
                 }
@@ -64,7 +70,7 @@ pub(super) fn locate(view: &SesView, f: &FaultFrequencies, search: &Search, s: &
         for fam in others.iter_mut() {
             diagnosis::claim(&first, fam, view.df);
         }
-        diagnosis::resolve(&mut others, view.df);
+        diagnosis::resolve(&mut others, view.df, !kinematic);
         for fam in families.iter_mut().filter(|fam| fam.fault != first.fault) {
             if let Some(new) = others.iter().find(|o| o.fault == fam.fault) {
                 *fam = new.clone();
@@ -155,6 +161,7 @@ fn retrack(
         }
         let Some(&(_, window, modulation)) = targets.iter().find(|t| t.0 == fam.fault) else { continue };
         let Some(mut tracked) = view.family_tracked(fam, window, modulation, without, s, scratch) else { continue };
+        tracked.pattern_modulation_hz = fam.pattern_modulation_hz;
         if let Some(shaft) = shaft_hz {
             diagnosis::mark_shaft_harmonics(std::slice::from_mut(&mut tracked), shaft, view.df);
         }

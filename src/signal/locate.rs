@@ -21,6 +21,10 @@ pub(crate) struct LocatorSettings {
     pub false_alarm: f64,
     pub min_score: f64,
     pub min_second_score: f64,
+    /// The windows are the model's, a few bins wide: a fundamental refined
+    /// out of its window, or a harmonic off the settled fundamental's
+    /// pattern, is not the train searched for.
+    pub model_windows: bool,
 }
 
 /// A fault family located in the SES.
@@ -45,6 +49,10 @@ pub(crate) struct Family {
     pub modulation_label: &'static str,
     /// The modulation's frequency (shaft for the inner race, FTF for balls).
     pub modulation_hz: Option<f64>,
+    /// An unmodulated family's lines that are still its own when lines are
+    /// assigned: an outer-race train's ±FTF sidebands (unequal ball spacing
+    /// modulates it at the cage speed), where the model predicts the cage line.
+    pub pattern_modulation_hz: Option<f64>,
     pub score: f64,
     /// Located in the envelope order-tracked on its own rate ([`super::order`]).
     pub order_tracked: bool,
@@ -64,7 +72,7 @@ impl Family {
         }
     }
     /// Significant harmonics of its own.
-    fn own_harmonics(&self) -> usize {
+    pub(crate) fn own_harmonics(&self) -> usize {
         (0..self.harmonics.len()).filter(|&i| self.owns(i) && self.harmonics[i].significant()).count()
     }
     /// A family is present only with a defining line and a second harmonic:
@@ -292,6 +300,7 @@ impl<'a> SesView<'a> {
             side_claimed: Vec::new(),
             modulation_label: modulation.map(|m| m.0).unwrap_or(""),
             modulation_hz: modulation.map(|m| m.1),
+            pattern_modulation_hz: None,
             score: 0.0,
             order_tracked: false,
         };
@@ -365,6 +374,32 @@ impl<'a> SesView<'a> {
             f0 = num / den;
         }
         family.fundamental_hz = f0;
+        // A fundamental refined out of its window (a defining line at the
+        // window's edge, tracked onto a stronger line beside it) is not the
+        // line searched for: the family is absent.
+        if s.model_windows && !window.contains(f0) {
+            family.harmonics.clear();
+            return family;
+        }
+        // The harmonics on the pattern of the fundamental settled: one found
+        // near h × the first candidate but farther than its tolerance from
+        // h × f0 was not a line of this train (three lines within a few bins
+        // of a harmonic series at 10 Hz resolution need not be one), and is
+        // measured again where the train's harmonic is.
+        for i in 0..family.harmonics.len() {
+            if !s.model_windows || Some(i) == reference {
+                continue;
+            }
+            let h = (i + 1) as f64;
+            let expected = h * f0;
+            let r = 2 + (0.002 * expected / self.df).ceil() as usize;
+            if (family.harmonics[i].freq_hz - expected).abs() <= r as f64 * self.df {
+                continue;
+            }
+            let Some(kh) = self.best_near(expected, r, scratch) else { continue };
+            let searched = if i < 2 { window_bins * (i + 1) } else { 2 * r + 1 };
+            family.harmonics[i] = self.measure(kh, searched, s.false_alarm, scratch);
+        }
         family.claimed_by = vec![None; family.harmonics.len()];
         family.at_shaft = vec![false; family.harmonics.len()];
 

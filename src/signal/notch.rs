@@ -144,6 +144,7 @@ mod tests {
             side_claimed: Vec::new(),
             modulation_label: "",
             modulation_hz: None,
+            pattern_modulation_hz: None,
             score: 50.0,
             order_tracked: false,
         };

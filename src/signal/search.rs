@@ -14,6 +14,7 @@
 use serde::Serialize;
 
 use super::config::FaultFrequencies;
+use super::line::Line;
 
 /// Search range of one fundamental, Hz.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
@@ -63,6 +64,9 @@ pub struct Search {
     /// The shaft speed is known: its window is a few bins.
     pub shaft: Window,
     pub source: SearchSource,
+    /// The model's cage line, when it predicts one: the spacing of a ball
+    /// fault's ±FTF sidebands, known better than a short record's bins show it.
+    pub ftf_predicted: Option<Predicted>,
 }
 
 /// One line the model predicts: its frequency and the 1-σ scatter of the
@@ -105,6 +109,7 @@ impl Search {
             ftf: Window::relative(f.ftf_hz, rel.max(FTF_WINDOW)),
             shaft: Window::around(f.shaft_hz, SHAFT_BINS * resolution_hz),
             source: SearchSource::Kinematic,
+            ftf_predicted: None,
         }
     }
 
@@ -125,9 +130,23 @@ impl Search {
         }
         if let Some(p) = &lines.ftf {
             s.ftf = w(p);
+            s.ftf_predicted = Some(*p);
         }
         s.source = SearchSource::Model;
         s
+    }
+
+    /// The spacing of a ball fault's sidebands and the bins either side of
+    /// each where they are looked for: the model's FTF when it predicts one
+    /// (a line located near it in a short record may be another's, a shaft
+    /// harmonic's or an inner race's sideband); else the located FTF line
+    /// when it is significant; else the expected FTF, a few per cent wide.
+    pub(crate) fn ball_modulation(&self, located: Option<&Line>, df: f64) -> (f64, usize) {
+        match (self.ftf_predicted, located) {
+            (Some(p), _) => (p.hz, (2.0 + MODEL_SIGMAS * p.scatter_hz / df).round() as usize),
+            (None, Some(l)) if l.significant() => (l.freq_hz, 2),
+            _ => (self.ftf.expected_hz, 2 + (0.05 * self.ftf.expected_hz / df).ceil() as usize),
+        }
     }
 
     /// The highest fundamental searched (BPFO, BPFI or 2 × BSF) and its upper bound.

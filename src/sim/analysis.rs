@@ -87,6 +87,11 @@ fn stronger<'a>(y: &'a [f64], z: &'a [f64]) -> (&'a [f64], &'static str) {
 ///
 /// A term that is not known (the f32 kernels do not sample the cage speed)
 /// counts zero; the window adds the spectrum's resolution in any case.
+/// 1 σ of the difference between a spalled ball's strike rate on one race
+/// and the balls' mean spin / 2π, relative (measured on the Table-1 bearing:
+/// 0.02 %, 0.10 % and 0.15 % at 3000, 9000 and 15,000 r/min).
+pub const SPIN_TO_STRIKE: f64 = 1e-3;
+
 pub fn model_lines(case: &Case, s: &Summary) -> ModelLines {
     serde_json::to_value(s).ok().and_then(|v| model_lines_from_json(case, &v)).unwrap_or_default()
 }
@@ -137,6 +142,15 @@ pub fn model_lines_from_json(case: &Case, s: &serde_json::Value) -> Option<Model
         let hz = 1.0 / num(i, "same_ball_period_s");
         let spread = finite(num(i, "same_ball_period_std_percent") / 100.0);
         (hz.is_finite() && hz > 0.0).then(|| Predicted { hz, scatter_hz: spread * hz / n.sqrt() })
+    });
+    // Without a ball spall, the balls' own spin (any one ball may carry
+    // it): their spread, and the difference between a spalled ball's strike
+    // period and the mean spin (up to 0.15 % at 3000-15,000 r/min: the spin
+    // axis wanders), SPIN_TO_STRIKE of BSF.
+    let bsf = bsf.or_else(|| {
+        let hz = num(s, "bsf_hz_dynamic");
+        let spread = finite(num(s, "bsf_hz_dynamic_spread"));
+        (hz.is_finite() && hz > 0.0).then(|| Predicted { hz, scatter_hz: spread.hypot(SPIN_TO_STRIKE * hz) })
     });
     let ftf_hz = cage / std::f64::consts::TAU;
     Some(ModelLines {

@@ -113,6 +113,9 @@ pub fn run(case: &Case, mut progress: Option<Progress>) -> Result<Output, SimErr
     let mut series = Series::default();
     let mut theta_start = vec![0.0; params.balls];
     let mut theta_end = vec![0.0; params.balls];
+    // The balls' roll angles (their spin relative to the orbiting frame).
+    let mut psi_start = vec![0.0; params.balls];
+    let mut psi_end = vec![0.0; params.balls];
     let (mut phi_start, mut phi_end) = (0.0, 0.0);
     let mut acc_y = Vec::with_capacity(n_out as usize);
     let mut acc_z = Vec::with_capacity(n_out as usize);
@@ -191,12 +194,14 @@ pub fn run(case: &Case, mut progress: Option<Progress>) -> Result<Output, SimErr
             if step == settle_steps {
                 for j in 0..params.balls {
                     theta_start[j] = y[l.ball(j) + ball::THETA];
+                    psi_start[j] = y[l.ball(j) + ball::PSI];
                 }
                 phi_start = y[l.cage()];
             }
             if step == end_window {
                 for j in 0..params.balls {
                     theta_end[j] = y[l.ball(j) + ball::THETA];
+                    psi_end[j] = y[l.ball(j) + ball::PSI];
                 }
                 phi_end = y[l.cage()];
             }
@@ -278,6 +283,7 @@ pub fn run(case: &Case, mut progress: Option<Progress>) -> Result<Output, SimErr
     if end_window >= total_steps {
         for j in 0..params.balls {
             theta_end[j] = y[l.ball(j) + ball::THETA];
+            psi_end[j] = y[l.ball(j) + ball::PSI];
         }
         phi_end = y[l.cage()];
     }
@@ -300,8 +306,10 @@ pub fn run(case: &Case, mut progress: Option<Progress>) -> Result<Output, SimErr
     let window = window_steps as f64 * h;
     let orbit: Vec<f64> = theta_start.iter().zip(&theta_end).map(|(a, b)| (b - a) / window).collect();
     let cage_speed = (phi_end - phi_start) / window;
+    let spin: Vec<f64> = psi_start.iter().zip(&psi_end).map(|(a, b)| (b - a) / window).collect();
     let stats = summary::WindowStats {
         orbit_speeds: orbit,
+        spin_speeds: spin,
         cage_speed,
         inner_angle: angle_sum[0] / angle_count.max(1) as f64,
         outer_angle: angle_sum[1] / angle_count.max(1) as f64,

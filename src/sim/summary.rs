@@ -10,6 +10,9 @@ use crate::quasistatic::Solution;
 /// What a run measured over its recorded window.
 pub struct WindowStats {
     pub orbit_speeds: Vec<f64>,
+    /// Each ball's mean spin relative to its orbiting frame (the rate of
+    /// its roll angle), rad/s; empty where the path does not keep the turns.
+    pub spin_speeds: Vec<f64>,
     pub cage_speed: f64,
     pub inner_angle: f64,
     pub outer_angle: f64,
@@ -57,6 +60,14 @@ pub struct Summary {
     pub bpfi_hz_kinematic: f64,
     pub ftf_hz_kinematic: f64,
     pub bsf_hz_kinematic: f64,
+    /// BSF from the balls' mean spin relative to their orbiting frame / 2π:
+    /// the rate at which a spall on a ball meets each race (paths that keep
+    /// the roll angle's turns: CPU f64).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub bsf_hz_dynamic: Option<f64>,
+    /// Spread of the balls' spin rates / 2π (standard deviation), Hz.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub bsf_hz_dynamic_spread: Option<f64>,
     /// Eq. 23 against the kinematic values at α0.
     pub bpfo_relative_error_percent: f64,
     pub bpfi_relative_error_percent: f64,
@@ -247,6 +258,8 @@ impl Summary {
             bpfi_hz_kinematic: kin.bpfi_hz,
             ftf_hz_kinematic: kin.ftf_hz,
             bsf_hz_kinematic: kin.bsf_hz,
+            bsf_hz_dynamic: (!w.spin_speeds.is_empty()).then(|| mean(&w.spin_speeds) / std::f64::consts::TAU),
+            bsf_hz_dynamic_spread: (!w.spin_speeds.is_empty()).then(|| std(&w.spin_speeds) / std::f64::consts::TAU),
             bpfo_relative_error_percent: (bpfo - kin.bpfo_hz) / kin.bpfo_hz * 100.0,
             bpfi_relative_error_percent: (bpfi - kin.bpfi_hz) / kin.bpfi_hz * 100.0,
             housing_acceleration_rms_m_s2: w.housing_rms,
