@@ -13,6 +13,12 @@
 //! spectrum's noise floor (less what noise alone gives on average). The band
 //! with the highest score of any family is chosen.
 //!
+//! The bands are ranked with their FFTs in single precision (half the
+//! memory traffic, twice the SIMD lanes); only those ranked within a margin
+//! far wider than single precision's error of the best are scored again in
+//! double precision, so the choice is the one the double-precision scores
+//! of every band give.
+//!
 //! Each band's complex envelope is computed with enough zero padding that
 //! its squared envelope spectrum is free of aliasing up to the harmonics
 //! scored. The same shock clipping as the final analysis applies
@@ -74,15 +80,29 @@ pub(crate) struct Pick {
 pub(crate) struct Planners {
     complex: FftPlanner<f64>,
     real: RealFftPlanner<f64>,
+    complex32: FftPlanner<f32>,
+    real32: RealFftPlanner<f32>,
 }
 
 impl Default for Planners {
     fn default() -> Self {
-        Planners { complex: FftPlanner::new(), real: RealFftPlanner::new() }
+        Planners { complex: FftPlanner::new(), real: RealFftPlanner::new(), complex32: FftPlanner::new(), real32: RealFftPlanner::new() }
     }
 }
 
 type Plans = (Arc<dyn Fft<f64>>, Arc<dyn RealToComplex<f64>>);
+type Plans32 = (Arc<dyn Fft<f32>>, Arc<dyn RealToComplex<f32>>);
+
+/// Single-precision buffers and plans of the ranking pass.
+#[derive(Default)]
+struct Single {
+    plans: HashMap<usize, Plans32>,
+    buffer: Vec<Complex<f32>>,
+    fft_scratch: Vec<Complex<f32>>,
+    env: Vec<f32>,
+    ses: Vec<Complex<f32>>,
+    ses_scratch: Vec<Complex<f32>>,
+}
 
 /// Per-thread buffers and plans.
 #[derive(Default)]
@@ -98,6 +118,8 @@ pub(crate) struct SelectScratch {
     sort: Vec<f64>,
     products: Vec<f64>,
     ratios: Vec<f64>,
+    ranks: Vec<f64>,
+    single: Single,
 }
 
 impl SelectScratch {
@@ -107,6 +129,17 @@ impl SelectScratch {
             .or_insert_with(|| {
                 let mut p = shared.lock().unwrap_or_else(|e| e.into_inner());
                 (p.complex.plan_fft_inverse(len), p.real.plan_fft_forward(len))
+            })
+            .clone()
+    }
+
+    fn plans32(&mut self, len: usize, shared: &Mutex<Planners>) -> Plans32 {
+        self.single
+            .plans
+            .entry(len)
+            .or_insert_with(|| {
+                let mut p = shared.lock().unwrap_or_else(|e| e.into_inner());
+                (p.complex32.plan_fft_inverse(len), p.real32.plan_fft_forward(len))
             })
             .clone()
     }
@@ -187,6 +220,25 @@ fn round(x: f64) -> f64 {
     }
 }
 
+/// `round(a / b)` for a, b > 0 from the product with `inv_b` = 1 / b: the
+/// product is within a few units in the last place of the quotient, so
+/// their roundings differ only where the quotient lies that close to a
+/// half-integer, and there (or for a quotient too large for the margin) the
+/// division is done.
+#[inline]
+fn round_div(a: f64, b: f64, inv_b: f64) -> f64 {
+    let t = a * inv_b + 0.5;
+    if t < 1.0e8 {
+        // t > 0: the truncation is the floor.
+        let k = (t as i64) as f64;
+        let frac = t - k;
+        if frac > 1.0e-6 && frac < 1.0 - 1.0e-6 {
+            return k;
+        }
+    }
+    round(a / b)
+}
+
 /// The comb score of one family in one band's SES (see the module docs).
 ///
 /// The best candidate's sum of dB is found from the products of the
@@ -227,29 +279,30 @@ fn family_score(power: &[f64], floor: &[f64], df: f64, t: &Target, shaft_hz: Opt
         }
     };
     // The bin of harmonic h of f0, unless it sits on a shaft harmonic.
+    let inv_df = 1.0 / df;
+    let shaft = shaft_hz.map(|s| (s, 1.0 / s));
     let bin = |f0: f64, h: usize| -> Option<usize> {
         let fh = h as f64 * f0;
-        let on_shaft = shaft_hz.is_some_and(|s| {
-            let k = round(fh / s);
+        let on_shaft = shaft.is_some_and(|(s, inv_s)| {
+            let k = round_div(fh, s, inv_s);
             k >= 1.0 && (fh - k * s).abs() <= 0.25 * df + 2e-4 * fh
         });
-        (!on_shaft).then(|| (round(fh / df) as usize).max(1))
+        (!on_shaft).then(|| (round_div(fh, df, inv_df) as usize).max(1))
     };
     let step = 0.5 * df;
     let steps = ((hi - lo) / step).floor() as usize;
+    // Harmonic by harmonic over the candidates (each product formed in the
+    // order of its harmonics, as one candidate at a time would).
     products.clear();
-    let mut top = 0.0f64;
-    for i in 0..=steps {
-        let f0 = lo + i as f64 * step;
-        let mut prod = 1.0;
-        for h in 1..=hs {
-            if let Some(j) = bin(f0, h) {
-                prod *= ratio(j);
+    products.resize(steps + 1, 1.0);
+    for h in 1..=hs {
+        for (i, prod) in products.iter_mut().enumerate() {
+            if let Some(j) = bin(lo + i as f64 * step, h) {
+                *prod *= ratio(j);
             }
         }
-        top = top.max(prod);
-        products.push(prod);
     }
+    let top = products.iter().fold(0.0f64, |t, &p| t.max(p));
     // The sums' rounding (relative 1e-15 of scores of a few hundred dB)
     // is far inside this margin.
     let near = top * (1.0 - 1e-9);
@@ -270,9 +323,124 @@ fn family_score(power: &[f64], floor: &[f64], df: f64, t: &Target, shaft_hz: Opt
     best - hs as f64 * NOISE_DB_PER_HARMONIC
 }
 
+/// A ranking score within this many dB of the best band's ranking score is
+/// scored again in double precision. The single-precision scores stay
+/// within 10⁻² dB of the double-precision ones (a unit test holds them to it
+/// on noise, fault trains and shocks), so every band the exact scores could
+/// choose is among those scored again.
+const RANK_MARGIN_DB: f64 = 0.5;
+
+/// The squared envelope spectrum's power of bins [lo, hi) of `spectrum`,
+/// in the first `usable` bins clear of aliasing, with the FFTs of length
+/// `len` in double precision.
+#[allow(clippy::too_many_arguments)]
+fn band_power_f64(spectrum: &[Complex<f64>], (lo, hi): (usize, usize), len: usize, impacts: f64, planners: &Mutex<Planners>, sc: &mut SelectScratch) {
+    let (inverse, forward) = sc.plans(len, planners);
+    sc.buffer.clear();
+    sc.buffer.extend_from_slice(&spectrum[lo..hi]);
+    sc.buffer.resize(len, Complex::new(0.0, 0.0));
+    let need = inverse.get_inplace_scratch_len();
+    if sc.fft_scratch.len() < need {
+        sc.fft_scratch.resize(need, Complex::new(0.0, 0.0));
+    }
+    inverse.process_with_scratch(&mut sc.buffer, &mut sc.fft_scratch[..need]);
+    sc.env.clear();
+    sc.env.extend(sc.buffer.iter().map(|z| z.norm_sqr()));
+    clip_shocks(&mut sc.env, impacts, &mut sc.sort);
+    let mean = sc.env.iter().sum::<f64>() / len as f64;
+    sc.env.iter_mut().for_each(|e| *e -= mean);
+    sc.ses.resize(len / 2 + 1, Complex::new(0.0, 0.0));
+    let need = forward.get_scratch_len();
+    if sc.ses_scratch.len() < need {
+        sc.ses_scratch.resize(need, Complex::new(0.0, 0.0));
+    }
+    forward.process_with_scratch(&mut sc.env, &mut sc.ses, &mut sc.ses_scratch[..need]).expect("buffers sized by the plan");
+    let usable = usable_bins(len, hi - lo);
+    sc.power.clear();
+    sc.power.extend(sc.ses[..usable].iter().map(|c| c.norm_sqr()));
+}
+
+/// As [`band_power_f64`], with both FFTs in single precision (the squared
+/// envelope, its shock clipping and mean, and the power in double).
+#[allow(clippy::too_many_arguments)]
+fn band_power_f32(spectrum: &[Complex<f64>], (lo, hi): (usize, usize), len: usize, impacts: f64, planners: &Mutex<Planners>, sc: &mut SelectScratch) {
+    let (inverse, forward) = sc.plans32(len, planners);
+    let r = &mut sc.single;
+    r.buffer.clear();
+    r.buffer.extend(spectrum[lo..hi].iter().map(|z| Complex::new(z.re as f32, z.im as f32)));
+    r.buffer.resize(len, Complex::new(0.0, 0.0));
+    let need = inverse.get_inplace_scratch_len();
+    if r.fft_scratch.len() < need {
+        r.fft_scratch.resize(need, Complex::new(0.0, 0.0));
+    }
+    inverse.process_with_scratch(&mut r.buffer, &mut r.fft_scratch[..need]);
+    sc.env.clear();
+    sc.env.extend(r.buffer.iter().map(|z| {
+        let (a, b) = (z.re as f64, z.im as f64);
+        a * a + b * b
+    }));
+    clip_shocks(&mut sc.env, impacts, &mut sc.sort);
+    let mean = sc.env.iter().sum::<f64>() / len as f64;
+    r.env.clear();
+    r.env.extend(sc.env.iter().map(|&e| (e - mean) as f32));
+    r.ses.resize(len / 2 + 1, Complex::new(0.0, 0.0));
+    let need = forward.get_scratch_len();
+    if r.ses_scratch.len() < need {
+        r.ses_scratch.resize(need, Complex::new(0.0, 0.0));
+    }
+    forward.process_with_scratch(&mut r.env, &mut r.ses, &mut r.ses_scratch[..need]).expect("buffers sized by the plan");
+    let usable = usable_bins(len, hi - lo);
+    sc.power.clear();
+    sc.power.extend(r.ses[..usable].iter().map(|c| {
+        let (a, b) = (c.re as f64, c.im as f64);
+        a * a + b * b
+    }));
+}
+
+/// SES bins clear of aliasing (an envelope of `nb` bins padded to `len`)
+/// and inside the band's envelope content.
+fn usable_bins(len: usize, nb: usize) -> usize {
+    (len - nb).min(nb).min(len / 2)
+}
+
+/// The best family's score in the SES power `sc.power`.
+fn power_score(df: f64, targets: &[Target], shaft_hz: Option<f64>, sc: &mut SelectScratch) -> f64 {
+    segment_floor(&sc.power, &mut sc.floor, &mut sc.sort);
+    targets.iter().map(|t| family_score(&sc.power, &sc.floor, df, t, shaft_hz, &mut sc.products, &mut sc.ratios)).fold(f64::NEG_INFINITY, f64::max)
+}
+
+/// The bands [`select`] scores: (level index, level, bins, FFT length).
+fn candidate_bands(tree: &KurtogramPlan, df: f64, min_band_hz: f64, targets: &[Target]) -> (Vec<(usize, f64, (usize, usize), usize)>, usize) {
+    let clean_hz = targets.iter().map(|t| t.harmonics() as f64 * t.window.hi_hz).fold(0.0, f64::max) + 3.0 * df;
+    let extra = (clean_hz / df).ceil() as usize + 2;
+    // A band must lie above the envelope content it is to show: below it
+    // live the shaft's own harmonics and the structure's rigid-body response.
+    let eligible = |lo: usize| lo as f64 * df >= clean_hz;
+    let any_eligible = tree.levels().iter().any(|l| tree.bandwidth_hz(l.bands) >= min_band_hz && (0..l.bands).any(|b| eligible(tree.band_bins(l.bands, b).0)));
+    let mut bands = Vec::new();
+    for (li, level) in tree.levels().iter().enumerate() {
+        if tree.bandwidth_hz(level.bands) < min_band_hz {
+            continue;
+        }
+        for b in 0..level.bands {
+            let (lo, hi) = tree.band_bins(level.bands, b);
+            if any_eligible && !eligible(lo) {
+                continue;
+            }
+            bands.push((li, level.level, (lo, hi), fast_len(hi - lo + extra)));
+        }
+    }
+    (bands, extra)
+}
+
 /// The band of the tree (levels at least `min_band_hz` wide) whose squared
 /// envelope spectrum shows one of `targets` best. `None` if no level is
 /// wide enough. With `shaft_hz`, lines on shaft harmonics do not count.
+///
+/// Every band is first ranked with its FFTs in single precision; the bands
+/// whose ranking score is within [`RANK_MARGIN_DB`] of the best one's are
+/// scored again in double precision, and the best of those is the choice
+/// (the one the double-precision scores of every band give).
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn select(
     tree: &KurtogramPlan,
@@ -285,139 +453,67 @@ pub(crate) fn select(
     planners: &Mutex<Planners>,
     sc: &mut SelectScratch,
 ) -> Option<Pick> {
-    let clean_hz = targets.iter().map(|t| t.harmonics() as f64 * t.window.hi_hz).fold(0.0, f64::max) + 3.0 * df;
-    let extra = (clean_hz / df).ceil() as usize + 2;
-    let mut best: Option<(f64, Pick)> = None;
-    // A band must lie above the envelope content it is to show: below it
-    // live the shaft's own harmonics and the structure's rigid-body response.
-    let eligible = |lo: usize| lo as f64 * df >= clean_hz;
-    let any_eligible = tree.levels().iter().any(|l| tree.bandwidth_hz(l.bands) >= min_band_hz && (0..l.bands).any(|b| eligible(tree.band_bins(l.bands, b).0)));
-    for (li, level) in tree.levels().iter().enumerate() {
-        if tree.bandwidth_hz(level.bands) < min_band_hz {
-            continue;
-        }
-        for b in 0..level.bands {
-            let (lo, hi) = tree.band_bins(level.bands, b);
-            if any_eligible && !eligible(lo) {
-                continue;
-            }
-            let nb = hi - lo;
-            let len = fast_len(nb + extra);
-            let (inverse, forward) = sc.plans(len, planners);
-            sc.buffer.clear();
-            sc.buffer.extend_from_slice(&spectrum[lo..hi]);
-            sc.buffer.resize(len, Complex::new(0.0, 0.0));
-            let need = inverse.get_inplace_scratch_len();
-            if sc.fft_scratch.len() < need {
-                sc.fft_scratch.resize(need, Complex::new(0.0, 0.0));
-            }
-            inverse.process_with_scratch(&mut sc.buffer, &mut sc.fft_scratch[..need]);
-            sc.env.clear();
-            sc.env.extend(sc.buffer.iter().map(|z| z.norm_sqr()));
-            clip_shocks(&mut sc.env, impacts_per_record, &mut sc.sort);
-            let mean = sc.env.iter().sum::<f64>() / len as f64;
-            sc.env.iter_mut().for_each(|e| *e -= mean);
-            sc.ses.resize(len / 2 + 1, Complex::new(0.0, 0.0));
-            let need = forward.get_scratch_len();
-            if sc.ses_scratch.len() < need {
-                sc.ses_scratch.resize(need, Complex::new(0.0, 0.0));
-            }
-            forward.process_with_scratch(&mut sc.env, &mut sc.ses, &mut sc.ses_scratch[..need]).expect("buffers sized by the plan");
-            // Bins clear of aliasing and inside the band's envelope content.
-            let usable = (len - nb).min(nb).min(len / 2);
-            sc.power.clear();
-            sc.power.extend(sc.ses[..usable].iter().map(|c| c.norm_sqr()));
-            segment_floor(&sc.power, &mut sc.floor, &mut sc.sort);
-            let score = targets.iter().map(|t| family_score(&sc.power, &sc.floor, df, t, shaft_hz, &mut sc.products, &mut sc.ratios)).fold(f64::NEG_INFINITY, f64::max);
-            // Ties go to the wider band (earlier level).
-            if best.as_ref().is_none_or(|b| score > b.0) {
-                best = Some((score, Pick { level_index: li, level: level.level, bins: (lo, hi) }));
-            }
+    let (bands, _) = candidate_bands(tree, df, min_band_hz, targets);
+    let pick = |i: usize| {
+        let (li, level, bins, _) = bands[i];
+        Pick { level_index: li, level, bins }
+    };
+    if bands.len() <= 1 {
+        return (!bands.is_empty()).then(|| pick(0));
+    }
+    let mut ranks = std::mem::take(&mut sc.ranks);
+    ranks.clear();
+    for &(_, _, bins, len) in &bands {
+        band_power_f32(spectrum, bins, len, impacts_per_record, planners, sc);
+        ranks.push(power_score(df, targets, shaft_hz, sc));
+    }
+    let top = ranks.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let close: Vec<usize> = (0..bands.len()).filter(|&i| top == f64::NEG_INFINITY || ranks[i] >= top - RANK_MARGIN_DB).collect();
+    sc.ranks = ranks;
+    if close.len() == 1 {
+        return Some(pick(close[0]));
+    }
+    // Ties go to the wider band (earlier level).
+    let mut best: Option<(f64, usize)> = None;
+    for i in close {
+        let (_, _, bins, len) = bands[i];
+        band_power_f64(spectrum, bins, len, impacts_per_record, planners, sc);
+        let score = power_score(df, targets, shaft_hz, sc);
+        if best.is_none_or(|b| score > b.0) {
+            best = Some((score, i));
         }
     }
-    best.map(|b| b.1)
+    best.map(|b| pick(b.1))
+}
+
+/// [`select`] with every band scored in double precision (the reference
+/// the ranking's choice is tested against).
+#[cfg(test)]
+#[allow(clippy::too_many_arguments)]
+fn select_exact(
+    tree: &KurtogramPlan,
+    spectrum: &[Complex<f64>],
+    df: f64,
+    min_band_hz: f64,
+    targets: &[Target],
+    impacts_per_record: f64,
+    shaft_hz: Option<f64>,
+    planners: &Mutex<Planners>,
+    sc: &mut SelectScratch,
+) -> (Option<Pick>, Vec<f64>) {
+    let (bands, _) = candidate_bands(tree, df, min_band_hz, targets);
+    let mut best: Option<(f64, Pick)> = None;
+    let mut scores = Vec::new();
+    for &(li, level, bins, len) in &bands {
+        band_power_f64(spectrum, bins, len, impacts_per_record, planners, sc);
+        let score = power_score(df, targets, shaft_hz, sc);
+        scores.push(score);
+        if best.as_ref().is_none_or(|b| score > b.0) {
+            best = Some((score, Pick { level_index: li, level, bins }));
+        }
+    }
+    (best.map(|b| b.1), scores)
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// The score as the plain scan gives it: the sum of dB of every candidate.
-    fn plain_score(power: &[f64], floor: &[f64], df: f64, t: &Target, shaft_hz: Option<f64>) -> f64 {
-        let hs = t.harmonics();
-        let lo = t.window.lo_hz.max(2.0 * df);
-        let hi = t.window.hi_hz;
-        if hi < lo || ((hs as f64 * hi) / df).ceil() as usize + 2 >= power.len() {
-            return f64::NEG_INFINITY;
-        }
-        let db = |j: usize| {
-            let x = power[j - 1].max(power[j]).max(power[j + 1]) / floor[j];
-            if x > 1.0 {
-                10.0 * x.log10()
-            } else {
-                0.0
-            }
-        };
-        let step = 0.5 * df;
-        let mut best = f64::NEG_INFINITY;
-        for i in 0..=((hi - lo) / step).floor() as usize {
-            let f0 = lo + i as f64 * step;
-            let mut total = 0.0;
-            for h in 1..=hs {
-                let fh = h as f64 * f0;
-                let on_shaft = shaft_hz.is_some_and(|s| {
-                    let k = (fh / s).round();
-                    k >= 1.0 && (fh - k * s).abs() <= 0.25 * df + 2e-4 * fh
-                });
-                if !on_shaft {
-                    total += db(((fh / df).round() as usize).max(1));
-                }
-            }
-            best = best.max(total);
-        }
-        best - hs as f64 * NOISE_DB_PER_HARMONIC
-    }
-
-    #[test]
-    fn band_scores_equal_the_plain_scan() {
-        use rand::{Rng, SeedableRng};
-        let mut rng = rand_chacha::ChaCha12Rng::seed_from_u64(11);
-        let (mut products, mut ratios) = (Vec::new(), Vec::new());
-        for trial in 0..40 {
-            let n = 6000;
-            let df = [0.1, 0.37, 1.0 / 3.0, 0.25][trial % 4];
-            let mut power: Vec<f64> = (0..n).map(|_| -(1.0 - rng.random::<f64>()).ln()).collect();
-            // Combs of lines, some equal (ties between candidates).
-            let f = rng.random_range(40.0..120.0);
-            for h in 1..8 {
-                let j = (h as f64 * f / df).round() as usize;
-                if j + 1 < n {
-                    power[j] += if trial % 2 == 0 { 50.0 } else { rng.random_range(1.0..500.0) };
-                }
-            }
-            let floor: Vec<f64> = (0..n).map(|j| 1.0 + j as f64 / n as f64).collect();
-            let shaft = (trial % 3 != 0).then(|| rng.random_range(5.0..30.0));
-            for fault in [Fault::Outer, Fault::Ball] {
-                let t = Target { fault, window: Window::relative(f * rng.random_range(0.9..1.1), 0.15) };
-                let got = family_score(&power, &floor, df, &t, shaft, &mut products, &mut ratios);
-                assert_eq!(got.to_bits(), plain_score(&power, &floor, df, &t, shaft).to_bits(), "trial {trial}");
-            }
-        }
-    }
-
-    #[test]
-    fn clipping_spares_noise_and_a_periodic_train_but_not_a_shock() {
-        // Exponential-like noise: nothing clipped.
-        let mut noise: Vec<f64> = (0..20_000).map(|i| -((((i * 7919) % 10_007) as f64 + 0.5) / 10_007.0).ln()).collect();
-        assert_eq!(clip_shocks(&mut noise, 100.0, &mut Vec::new()), 0);
-        // 100 equal impacts and one 10× shock (100× in the squared envelope).
-        let mut e = vec![1.0; 20_000];
-        for k in 0..100 {
-            e[k * 200 + 7] = 50.0;
-        }
-        e[12_345] = 5_000.0;
-        assert_eq!(clip_shocks(&mut e, 100.0, &mut Vec::new()), 1);
-        assert_eq!(e[12_345], SHOCK_RATIO * 50.0);
-        assert_eq!(e[207], 50.0);
-    }
-}
+mod tests;
