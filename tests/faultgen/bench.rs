@@ -268,6 +268,16 @@ pub fn evaluate_one(case: &Case, analyzers: &Analyzers) -> Outcome {
                 })
                 .collect();
             let s = r.fault_scores.expect("fault frequencies given");
+            // Development aid: BENCH_FALSE_SHOW=1 prints each healthy record called faulty, with the
+            // gear's speed (the foreign-gear set's false alarms).
+            if std::env::var("BENCH_FALSE_SHOW").is_ok() && rec.truth.is_empty() && !det.is_empty() {
+                let g = case.spec.gear.as_ref().map(|g| (g.gear_hz, g.mesh_hz)).unwrap_or((f64::NAN, f64::NAN));
+                let fams: Vec<String> = det.iter().map(|d| {
+                    let loc = match d { Fault::Outer => l.bpfo, Fault::Inner => l.bpfi, Fault::Ball => l.bsf };
+                    format!("{d:?} f0 {:.2} (f0/g {:.3})", loc.freq_hz, loc.freq_hz / g.0)
+                }).collect();
+                eprintln!("FALSE {} gear {:.2} mesh {:.0} band {:.0?} shaft {:.2} {:?} scores {:.1?}", case.index, g.0, g.1, r.band_hz, f.shaft_hz, fams, [s.outer, s.inner, s.ball]);
+            }
             Outcome {
                 case: case.clone(),
                 truth: rec.truth,
