@@ -311,6 +311,11 @@ impl<'a> SesView<'a> {
         let max_hz = self.max_bin as f64 * self.df;
         let f_cand = (k as f64 + self.candan(k)) * self.df / order as f64;
         let spacing = f_mod.map_or(f_cand, |fm| fm.min(f_cand));
+        // Harmonic h (≠ the defining one) near `expected`: within r bins of it
+        // (a bin or so and 0.2 % for jitter), its significance over the
+        // positions searched (the window's, for the first two).
+        let radius = |expected: f64| 2 + (0.002 * expected / self.df).ceil() as usize;
+        let searched = |h: usize, r: usize| if h <= 2 { window_bins * h } else { 2 * r + 1 };
         for h in 1..=s.harmonics {
             if h == order {
                 family.harmonics.push(self.measure(k, window_bins * order, s.false_alarm, scratch));
@@ -320,10 +325,9 @@ impl<'a> SesView<'a> {
             if expected >= max_hz {
                 break;
             }
-            let r = 2 + (0.002 * expected / self.df).ceil() as usize;
+            let r = radius(expected);
             let Some(kh) = self.best_near(expected, r, scratch) else { break };
-            let searched = if h <= 2 { window_bins * h } else { 2 * r + 1 };
-            family.harmonics.push(self.measure(kh, searched, s.false_alarm, scratch));
+            family.harmonics.push(self.measure(kh, searched(h, r), s.false_alarm, scratch));
         }
         // Reference: the stronger of the first two harmonics (balls and weak
         // fundamentals show 2× best); tracked, it gives the phase diffusion.
@@ -386,19 +390,14 @@ impl<'a> SesView<'a> {
         // h × f0 was not a line of this train (three lines within a few bins
         // of a harmonic series at 10 Hz resolution need not be one), and is
         // measured again where the train's harmonic is.
-        for i in 0..family.harmonics.len() {
-            if !s.model_windows || Some(i) == reference {
-                continue;
-            }
-            let h = (i + 1) as f64;
-            let expected = h * f0;
-            let r = 2 + (0.002 * expected / self.df).ceil() as usize;
+        for i in (0..family.harmonics.len()).filter(|&i| s.model_windows && Some(i) != reference) {
+            let expected = (i + 1) as f64 * f0;
+            let r = radius(expected);
             if (family.harmonics[i].freq_hz - expected).abs() <= r as f64 * self.df {
                 continue;
             }
             let Some(kh) = self.best_near(expected, r, scratch) else { continue };
-            let searched = if i < 2 { window_bins * (i + 1) } else { 2 * r + 1 };
-            family.harmonics[i] = self.measure(kh, searched, s.false_alarm, scratch);
+            family.harmonics[i] = self.measure(kh, searched(i + 1, r), s.false_alarm, scratch);
         }
         family.claimed_by = vec![None; family.harmonics.len()];
         family.at_shaft = vec![false; family.harmonics.len()];

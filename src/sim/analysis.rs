@@ -73,6 +73,11 @@ fn stronger<'a>(y: &'a [f64], z: &'a [f64]) -> (&'a [f64], &'static str) {
     }
 }
 
+/// 1 σ of the difference between a spalled ball's strike rate on one race
+/// and the balls' mean spin / 2π, relative (measured on the Table-1 bearing:
+/// 0.02 %, 0.10 % and 0.15 % at 3000, 9000 and 15,000 r/min).
+pub const SPIN_TO_STRIKE: f64 = 1e-3;
+
 /// The lines a run's dynamic model predicts, with their scatter (1 σ) in
 /// an envelope spectrum of its record:
 /// - BPFO, BPFI: from the mean orbit speed; scatter from the cage speed's
@@ -80,18 +85,15 @@ fn stronger<'a>(y: &'a [f64], z: &'a [f64]) -> (&'a [f64], &'static str) {
 ///   spread of the impact spacings over √impacts, and the difference
 ///   between the impacts' mean rate and the orbit-speed BPF of a spall on
 ///   that race, where that spall is struck on every pass;
-/// - BSF: half a ball spall's impact rate (its strikes alternate between
-///   the races), scattered by its spacing spread over √impacts; absent
-///   without a ball spall's impacts (searched kinematically);
+/// - BSF: the period of a spalled ball's strikes on one race, scattered by
+///   its spread over √impacts; without a ball spall, the balls' mean spin /
+///   2π, scattered by their spread and [`SPIN_TO_STRIKE`]; absent where
+///   neither is known (the f32 paths without a ball spall: searched
+///   kinematically);
 /// - FTF: the cage speed / 2π, scattered by its oscillation.
 ///
 /// A term that is not known (the f32 kernels do not sample the cage speed)
 /// counts zero; the window adds the spectrum's resolution in any case.
-/// 1 σ of the difference between a spalled ball's strike rate on one race
-/// and the balls' mean spin / 2π, relative (measured on the Table-1 bearing:
-/// 0.02 %, 0.10 % and 0.15 % at 3000, 9000 and 15,000 r/min).
-pub const SPIN_TO_STRIKE: f64 = 1e-3;
-
 pub fn model_lines(case: &Case, s: &Summary) -> ModelLines {
     serde_json::to_value(s).ok().and_then(|v| model_lines_from_json(case, &v)).unwrap_or_default()
 }
