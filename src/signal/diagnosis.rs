@@ -6,7 +6,11 @@
 //! whose fundamental deviates least from its kinematic value. A family
 //! scores only if its fundamental (or, for balls, BSF or 2×BSF) is
 //! significant and its own. The diagnosis is the family with the highest
-//! score above `min_score`, else `none`.
+//! score above `min_score`, else `none`. A family whose lines each fall
+//! short of significance may still show as a comb (all its own harmonics'
+//! bins together, the strongest harmonic left out, tested at α over the
+//! window's candidates): it then scores at least `min_score` plus the comb's
+//! excess in dB.
 
 use serde::Serialize;
 
@@ -212,6 +216,7 @@ pub(crate) fn score(families: &mut [Family]) {
     for f in families.iter_mut() {
         if !f.present() {
             f.score = 0.0;
+            f.line_score = 0.0;
             continue;
         }
         let carriers: f64 = (0..f.harmonics.len()).filter(|&i| f.owns(i)).map(|i| f.harmonics[i].excess_db.max(0.0)).sum();
@@ -222,7 +227,10 @@ pub(crate) fn score(families: &mut [Family]) {
             .filter(|(j, (h, _, _, _))| f.owns(*h as usize - 1) && f.side_claimed[*j].is_none())
             .map(|(_, (_, _, l, _))| l.excess_db.max(0.0))
             .sum();
-        f.score = carriers + 0.5 * sides;
+        f.line_score = carriers + 0.5 * sides;
+        // A comb that shows is a detection at α of its own: it is worth the
+        // threshold score and its excess above noise's level.
+        f.score = if f.comb_shows() { f.line_score.max(f.comb_worth + f.comb_excess_db()) } else { f.line_score };
     }
 }
 
@@ -245,14 +253,15 @@ pub(crate) fn diagnose(families: &[Family], min_score: f64, min_second_score: f6
         let claimed = if shaft.is_empty() { claimed } else { format!("{claimed}; on shaft harmonics: {}", shaft.join(", ")) };
         let claimed = if f.order_tracked { format!("{claimed}; order-tracked on its own rate (frequencies: the mean rate's)") } else { claimed };
         evidence.push(format!(
-            "{}: {} at {:.3} Hz (expected {:.3} Hz, {:+.2} %); significant harmonics [{}]{sides}{claimed}; score {:.1}",
+            "{}: {} at {:.3} Hz (expected {:.3} Hz, {:+.2} %); significant harmonics [{}]{sides}{claimed}; score {:.1}{}",
             f.fault.name(),
             f.fault.label(),
             f.fundamental_hz,
             f.expected_hz,
             100.0 * f.deviation(),
             sig.join(", "),
-            f.score
+            f.score,
+            if f.comb_shows() { format!(" (its comb {:+.1} dB over noise's level, the strongest harmonic left out)", f.comb_excess_db()) } else { String::new() }
         ));
     }
     // Every family above the threshold is present (two faults at once show

@@ -156,7 +156,9 @@ fn retrack(
 ) {
     for fam in families.iter_mut() {
         diagnosis::score(std::slice::from_mut(fam));
-        if fam.score >= s.min_score {
+        // A family its lines show needs no tracking; one only its comb shows
+        // (weak lines, each short of significance) may show better tracked.
+        if fam.line_score >= s.min_score {
             continue;
         }
         let Some(&(_, window, modulation)) = targets.iter().find(|t| t.0 == fam.fault) else { continue };

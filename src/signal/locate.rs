@@ -54,8 +54,20 @@ pub(crate) struct Family {
     /// modulates it at the cage speed), where the model predicts the cage line.
     pub pattern_modulation_hz: Option<f64>,
     pub score: f64,
+    /// The part of `score` its lines give, each significant on its own.
+    pub line_score: f64,
     /// Located in the envelope order-tracked on its own rate ([`super::order`]).
     pub order_tracked: bool,
+    /// Harmonic h (index h − 1) as the comb sees it: (bin, power over the
+    /// floor) of every bin within its radius of h × the settled fundamental
+    /// and, for a modulated family, of its ±1…±`sidebands` modulation orders.
+    pub comb: Vec<Vec<(usize, f64)>>,
+    /// Probability allowed to noise per candidate fundamental of the window
+    /// (α over the positions the comb was searched at).
+    pub comb_p: f64,
+    /// What a family that shows as a comb scores at least: the threshold
+    /// score (`min_score`), and the comb's excess above it.
+    pub comb_worth: f64,
 }
 
 impl Family {
@@ -75,12 +87,40 @@ impl Family {
     pub(crate) fn own_harmonics(&self) -> usize {
         (0..self.harmonics.len()).filter(|&i| self.owns(i) && self.harmonics[i].significant()).count()
     }
-    /// A family is present only with a defining line and a second harmonic:
-    /// one line alone (with sidebands or not) is what two tones a given
+    /// A family is present only with a defining line and a second harmonic
+    /// (one line alone, with sidebands or not, is what two tones a given
     /// distance apart make, or a tone beside a gear's sideband family, not
-    /// a train of impacts, whose squared envelope has harmonics.
+    /// a train of impacts, whose squared envelope has harmonics), or when it
+    /// shows as a comb ([`Family::comb_shows`]).
     pub fn present(&self) -> bool {
-        self.fundamental_significant() && self.own_harmonics() >= MIN_HARMONICS
+        (self.fundamental_significant() && self.own_harmonics() >= MIN_HARMONICS) || self.comb_shows()
+    }
+    /// dB by which the comb of its own harmonics, the one that stands out
+    /// most left out, exceeds what noise exceeds with probability α over the
+    /// window's candidates (Gamma tail of the bins summed; −∞: no bins).
+    pub(crate) fn comb_excess_db(&self) -> f64 {
+        let own: Vec<usize> = (0..self.comb.len()).filter(|&i| self.owns(i) && !self.comb[i].is_empty()).collect();
+        let excess = |i: usize| self.comb[i].iter().map(|b| b.1 - 1.0).sum::<f64>();
+        let strongest = own.iter().copied().max_by(|&a, &b| excess(a).total_cmp(&excess(b)));
+        let mut bins: Vec<(usize, f64)> = own.iter().filter(|&&i| Some(i) != strongest).flat_map(|&i| self.comb[i].iter().copied()).collect();
+        bins.sort_by_key(|b| b.0);
+        bins.dedup_by_key(|b| b.0);
+        if bins.is_empty() || self.comb_p <= 0.0 {
+            return f64::NEG_INFINITY;
+        }
+        let energy: f64 = bins.iter().map(|b| b.1).sum();
+        10.0 * (energy / super::line::gamma_threshold(bins.len(), self.comb_p)).max(1e-30).log10()
+    }
+    /// The train shows as a comb: its own harmonics' bins together (with
+    /// their sidebands), the harmonic that stands out most left out (one
+    /// line, with its sidebands, is what two tones or a gear make), exceed
+    /// what noise exceeds with probability α over the window's candidates,
+    /// and the defining line is its own (2 × BSF for balls). Weak trains
+    /// whose lines each fall short of significance show so: a second fault
+    /// beside a stronger one, a load-zone-modulated train.
+    pub(crate) fn comb_shows(&self) -> bool {
+        let defining = if self.fault == Fault::Ball { self.owns(1) && self.comb.len() > 1 } else { self.owns(0) || self.owns(1) };
+        defining && self.comb_excess_db() > 0.0
     }
     /// Whether harmonic index `i` (h − 1) belongs to this family.
     pub fn owns(&self, i: usize) -> bool {
@@ -302,7 +342,11 @@ impl<'a> SesView<'a> {
             modulation_hz: modulation.map(|m| m.1),
             pattern_modulation_hz: None,
             score: 0.0,
+            line_score: 0.0,
             order_tracked: false,
+            comb: Vec::new(),
+            comb_p: 0.0,
+            comb_worth: 0.0,
         };
         let (Some((order, k)), Some((lo, hi, _))) = (choice, self.candidates(window)) else { return family };
         let f_mod = modulation.map(|m| m.1);
@@ -401,6 +445,35 @@ impl<'a> SesView<'a> {
         }
         family.claimed_by = vec![None; family.harmonics.len()];
         family.at_shaft = vec![false; family.harmonics.len()];
+        let orders = s.sidebands as i32;
+        family.comb = (0..family.harmonics.len())
+            .map(|i| {
+                let mut bins = Vec::new();
+                let carrier = (i + 1) as f64 * f0;
+                let fm = f_mod.filter(|&fm| fm > 0.0);
+                let m_max = if fm.is_some() { orders } else { 0 };
+                for m in -m_max..=m_max {
+                    let centre = carrier + m as f64 * fm.unwrap_or(0.0);
+                    if centre <= 2.0 * self.df {
+                        continue;
+                    }
+                    let k = (centre / self.df).round() as usize;
+                    let r = radius(centre);
+                    let hi_lim = self.max_bin.min(self.power.len() - 1);
+                    if k > hi_lim {
+                        continue;
+                    }
+                    let floor = self.floor(k, scratch);
+                    for j in k.saturating_sub(r).max(1)..=(k + r).min(hi_lim) {
+                        bins.push((j, self.power[j] / floor));
+                    }
+                }
+                bins
+            })
+            .collect();
+        // The comb was searched at half-bin steps over the window.
+        family.comb_p = s.false_alarm / (2 * window_bins) as f64;
+        family.comb_worth = s.min_score;
 
         if let Some((_, f_mod, r)) = modulation {
             for (hi, carrier) in family.harmonics.iter().enumerate().take(3) {
@@ -450,5 +523,65 @@ impl<'a> SesView<'a> {
         lines.sort_by(|a, b| b.snr_db.total_cmp(&a.snr_db));
         lines.truncate(count);
         lines
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+    use rustfft::num_complex::Complex;
+
+    const DF: f64 = 0.25;
+    const F0: f64 = 20.0;
+
+    fn settings(false_alarm: f64) -> LocatorSettings {
+        LocatorSettings { harmonics: 5, sidebands: 2, false_alarm, min_score: 6.0, min_second_score: 6.0, model_windows: false }
+    }
+
+    /// An outer-race family located in exponential noise of unit mean, with
+    /// `lines[h − 1]` added at harmonic h of 20 Hz.
+    fn family_in_noise(seed: u64, lines: &[f64], false_alarm: f64) -> Family {
+        let n = 4096;
+        let mut rng = rand_chacha::ChaCha12Rng::seed_from_u64(seed);
+        let mut power: Vec<f64> = (0..n).map(|_| -(1.0 - rng.random::<f64>()).ln()).collect();
+        for (i, &a) in lines.iter().enumerate() {
+            power[((i + 1) as f64 * F0 / DF).round() as usize] += a;
+        }
+        let complex: Vec<Complex<f64>> = power.iter().map(|&p| Complex::new(p.sqrt(), 0.0)).collect();
+        let envelope = vec![0.0; 2 * (n - 1)];
+        let view = SesView { complex: &complex, power: &power, envelope: &envelope, df: DF, fs_env: 2.0 * (n - 1) as f64 * DF, amp_scale: 1.0, max_bin: n - 2 };
+        let mut scratch = LocatorScratch::default();
+        let mut terms = Vec::new();
+        let mut fam = view.family(Fault::Outer, &Window::relative(F0, 0.15), None, &settings(false_alarm), &mut scratch, &mut terms);
+        super::super::diagnosis::score(std::slice::from_mut(&mut fam));
+        fam
+    }
+
+    #[test]
+    fn a_comb_of_lines_each_short_of_significance_shows() {
+        let fam = family_in_noise(1, &[8.0; 5], 1e-3);
+        assert_eq!(fam.own_harmonics(), 0, "no line significant on its own: {:?}", fam.harmonics.iter().map(|l| l.excess_db).collect::<Vec<_>>());
+        assert!(fam.comb_shows() && fam.present(), "comb {:.1} dB", fam.comb_excess_db());
+        assert!((fam.fundamental_hz - F0).abs() < DF, "{}", fam.fundamental_hz);
+        assert!(fam.score >= fam.comb_worth, "score {:.1}", fam.score);
+    }
+
+    #[test]
+    fn one_strong_line_is_not_a_comb() {
+        let fam = family_in_noise(2, &[400.0], 1e-3);
+        assert!(fam.harmonics[0].significant());
+        assert!(!fam.comb_shows() && !fam.present(), "comb {:.1} dB", fam.comb_excess_db());
+    }
+
+    #[test]
+    fn noise_alone_shows_a_comb_no_more_often_than_alpha() {
+        // The comb is tested at α over the window's candidates: on noise it
+        // shows less often than α (at 10 %: 2 of 1000 spectra; tested at α
+        // per candidate instead, 84 of 1000 would).
+        for (alpha, most) in [(1e-3, 1), (0.1, 100)] {
+            let shown = (0..1000).filter(|&seed| family_in_noise(100 + seed, &[], alpha).comb_shows()).count();
+            assert!(shown <= most, "α {alpha}: {shown} of 1000 noise spectra show a comb");
+        }
     }
 }

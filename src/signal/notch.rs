@@ -146,7 +146,11 @@ mod tests {
             modulation_hz: None,
             pattern_modulation_hz: None,
             score: 50.0,
+            line_score: 50.0,
             order_tracked: false,
+            comb: Vec::new(),
+            comb_p: 0.0,
+            comb_worth: 0.0,
         };
         let mut scratch = LocatorScratch::default();
         let out = without_family(&view, &fam, &mut scratch);

@@ -129,7 +129,6 @@ impl<'a> SesView<'a> {
         }
         let phase: f64 = w.windows(2).map(|p| (p[1] * p[0].conj()).arg()).sum();
         let f = fc + phase / (std::f64::consts::TAU * span);
-        if std::env::var("BP_DEBUG").is_ok() { eprintln!("  track fc {fc:.4} -> {f:.4} D {diffusion:.2} meas {measured:.2} j {j:.1} need {j_need:.1} maxw {max_windows} snr {snr_total:.0} len {len} step {step} nwin {}", w.len()); }
         let trackable = j_need <= max_windows && snr_total / j >= MIN_WINDOW_SNR;
         // A lock on a neighbour moves the estimate far; a broad line's Candan
         // estimate may sit anywhere within the line, so only jumps beyond a
