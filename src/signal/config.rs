@@ -85,7 +85,8 @@ pub struct EnvelopeConfig {
     /// It is looked for in the SES without the first's whole pattern
     /// (harmonics, far modulation orders and skirts, [`super::notch`]); on
     /// one-fault calibration records no other family then scores at all
-    /// (98 % quantile 0), so the default is the first family's threshold.
+    /// (98 % quantile 0; 99 %: 7.8, a weak comb), so the default is the
+    /// first family's threshold.
     pub min_second_score: f64,
     /// Narrowest band the kurtogram may choose; default: wide enough for the
     /// highest fundamental's first two harmonics and shaft sidebands.

@@ -58,10 +58,12 @@ pub(crate) struct Family {
     pub line_score: f64,
     /// Located in the envelope order-tracked on its own rate ([`super::order`]).
     pub order_tracked: bool,
-    /// Harmonic h (index h − 1) as the comb sees it: (bin, power over the
-    /// floor) of every bin within its radius of h × the settled fundamental
-    /// and, for a modulated family, of its ±1…±`sidebands` modulation orders.
-    pub comb: Vec<Vec<(usize, f64)>>,
+    /// Harmonic h (index h − 1) as the comb sees it: the power over the
+    /// floor summed over every bin within its radius of h × the settled
+    /// fundamental and, for a modulated family, of its ±1…±`sidebands`
+    /// modulation orders (a bin counted once, for the lowest harmonic
+    /// reaching it), and how many bins that is.
+    pub comb: Vec<(f64, usize)>,
     /// Probability allowed to noise per candidate fundamental of the window
     /// (α over the positions the comb was searched at).
     pub comb_p: f64,
@@ -99,17 +101,13 @@ impl Family {
     /// most left out, exceeds what noise exceeds with probability α over the
     /// window's candidates (Gamma tail of the bins summed; −∞: no bins).
     pub(crate) fn comb_excess_db(&self) -> f64 {
-        let own: Vec<usize> = (0..self.comb.len()).filter(|&i| self.owns(i) && !self.comb[i].is_empty()).collect();
-        let excess = |i: usize| self.comb[i].iter().map(|b| b.1 - 1.0).sum::<f64>();
-        let strongest = own.iter().copied().max_by(|&a, &b| excess(a).total_cmp(&excess(b)));
-        let mut bins: Vec<(usize, f64)> = own.iter().filter(|&&i| Some(i) != strongest).flat_map(|&i| self.comb[i].iter().copied()).collect();
-        bins.sort_by_key(|b| b.0);
-        bins.dedup_by_key(|b| b.0);
-        if bins.is_empty() || self.comb_p <= 0.0 {
+        let own = || (0..self.comb.len()).filter(|&i| self.owns(i) && self.comb[i].1 > 0);
+        let strongest = own().max_by(|&a, &b| (self.comb[a].0 - self.comb[a].1 as f64).total_cmp(&(self.comb[b].0 - self.comb[b].1 as f64)));
+        let (energy, bins) = own().filter(|&i| Some(i) != strongest).fold((0.0, 0), |(e, n), i| (e + self.comb[i].0, n + self.comb[i].1));
+        if bins == 0 || self.comb_p <= 0.0 {
             return f64::NEG_INFINITY;
         }
-        let energy: f64 = bins.iter().map(|b| b.1).sum();
-        10.0 * (energy / super::line::gamma_threshold(bins.len(), self.comb_p)).max(1e-30).log10()
+        10.0 * (energy / comb_threshold(bins, self.comb_p)).max(1e-30).log10()
     }
     /// The train shows as a comb: its own harmonics' bins together (with
     /// their sidebands), the harmonic that stands out most left out (one
@@ -132,6 +130,21 @@ impl Family {
     }
 }
 
+
+/// [`super::line::gamma_threshold`], remembered per thread: families are
+/// scored again each time lines are assigned.
+fn comb_threshold(bins: usize, p: f64) -> f64 {
+    thread_local! {
+        static KNOWN: std::cell::RefCell<std::collections::HashMap<(usize, u64), f64>> = Default::default();
+    }
+    KNOWN.with(|k| {
+        let mut k = k.borrow_mut();
+        if k.len() > 4096 {
+            k.clear();
+        }
+        *k.entry((bins, p.to_bits())).or_insert_with(|| super::line::gamma_threshold(bins, p))
+    })
+}
 
 /// Significant harmonics a family needs.
 const MIN_HARMONICS: usize = 2;
@@ -446,29 +459,35 @@ impl<'a> SesView<'a> {
         family.claimed_by = vec![None; family.harmonics.len()];
         family.at_shaft = vec![false; family.harmonics.len()];
         let orders = s.sidebands as i32;
+        let fm = f_mod.filter(|&fm| fm > 0.0);
+        let hi_lim = self.max_bin.min(self.power.len() - 1);
+        let mut counted = std::collections::HashSet::new();
         family.comb = (0..family.harmonics.len())
             .map(|i| {
-                let mut bins = Vec::new();
                 let carrier = (i + 1) as f64 * f0;
-                let fm = f_mod.filter(|&fm| fm > 0.0);
-                let m_max = if fm.is_some() { orders } else { 0 };
-                for m in -m_max..=m_max {
+                let k0 = (carrier / self.df).round() as usize;
+                if k0 > hi_lim {
+                    return (0.0, 0);
+                }
+                let (mut energy, mut bins) = (0.0, 0);
+                for m in if fm.is_some() { -orders..=orders } else { 0..=0 } {
                     let centre = carrier + m as f64 * fm.unwrap_or(0.0);
                     if centre <= 2.0 * self.df {
                         continue;
                     }
-                    let k = (centre / self.df).round() as usize;
-                    let r = radius(centre);
-                    let hi_lim = self.max_bin.min(self.power.len() - 1);
+                    let (k, r) = ((centre / self.df).round() as usize, radius(centre));
                     if k > hi_lim {
                         continue;
                     }
                     let floor = self.floor(k, scratch);
                     for j in k.saturating_sub(r).max(1)..=(k + r).min(hi_lim) {
-                        bins.push((j, self.power[j] / floor));
+                        if counted.insert(j) {
+                            energy += self.power[j] / floor;
+                            bins += 1;
+                        }
                     }
                 }
-                bins
+                (energy, bins)
             })
             .collect();
         // The comb was searched at half-bin steps over the window.
@@ -527,61 +546,4 @@ impl<'a> SesView<'a> {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use rand::{Rng, SeedableRng};
-    use rustfft::num_complex::Complex;
-
-    const DF: f64 = 0.25;
-    const F0: f64 = 20.0;
-
-    fn settings(false_alarm: f64) -> LocatorSettings {
-        LocatorSettings { harmonics: 5, sidebands: 2, false_alarm, min_score: 6.0, min_second_score: 6.0, model_windows: false }
-    }
-
-    /// An outer-race family located in exponential noise of unit mean, with
-    /// `lines[h − 1]` added at harmonic h of 20 Hz.
-    fn family_in_noise(seed: u64, lines: &[f64], false_alarm: f64) -> Family {
-        let n = 4096;
-        let mut rng = rand_chacha::ChaCha12Rng::seed_from_u64(seed);
-        let mut power: Vec<f64> = (0..n).map(|_| -(1.0 - rng.random::<f64>()).ln()).collect();
-        for (i, &a) in lines.iter().enumerate() {
-            power[((i + 1) as f64 * F0 / DF).round() as usize] += a;
-        }
-        let complex: Vec<Complex<f64>> = power.iter().map(|&p| Complex::new(p.sqrt(), 0.0)).collect();
-        let envelope = vec![0.0; 2 * (n - 1)];
-        let view = SesView { complex: &complex, power: &power, envelope: &envelope, df: DF, fs_env: 2.0 * (n - 1) as f64 * DF, amp_scale: 1.0, max_bin: n - 2 };
-        let mut scratch = LocatorScratch::default();
-        let mut terms = Vec::new();
-        let mut fam = view.family(Fault::Outer, &Window::relative(F0, 0.15), None, &settings(false_alarm), &mut scratch, &mut terms);
-        super::super::diagnosis::score(std::slice::from_mut(&mut fam));
-        fam
-    }
-
-    #[test]
-    fn a_comb_of_lines_each_short_of_significance_shows() {
-        let fam = family_in_noise(1, &[8.0; 5], 1e-3);
-        assert_eq!(fam.own_harmonics(), 0, "no line significant on its own: {:?}", fam.harmonics.iter().map(|l| l.excess_db).collect::<Vec<_>>());
-        assert!(fam.comb_shows() && fam.present(), "comb {:.1} dB", fam.comb_excess_db());
-        assert!((fam.fundamental_hz - F0).abs() < DF, "{}", fam.fundamental_hz);
-        assert!(fam.score >= fam.comb_worth, "score {:.1}", fam.score);
-    }
-
-    #[test]
-    fn one_strong_line_is_not_a_comb() {
-        let fam = family_in_noise(2, &[400.0], 1e-3);
-        assert!(fam.harmonics[0].significant());
-        assert!(!fam.comb_shows() && !fam.present(), "comb {:.1} dB", fam.comb_excess_db());
-    }
-
-    #[test]
-    fn noise_alone_shows_a_comb_no_more_often_than_alpha() {
-        // The comb is tested at α over the window's candidates: on noise it
-        // shows less often than α (at 10 %: 2 of 1000 spectra; tested at α
-        // per candidate instead, 84 of 1000 would).
-        for (alpha, most) in [(1e-3, 1), (0.1, 100)] {
-            let shown = (0..1000).filter(|&seed| family_in_noise(100 + seed, &[], alpha).comb_shows()).count();
-            assert!(shown <= most, "α {alpha}: {shown} of 1000 noise spectra show a comb");
-        }
-    }
-}
+mod tests;

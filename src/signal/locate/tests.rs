@@ -1,0 +1,58 @@
+//! The comb test of a family: weak combs show, single lines and noise do not.
+
+use super::*;
+use rand::{Rng, SeedableRng};
+use rustfft::num_complex::Complex;
+
+const DF: f64 = 0.25;
+const F0: f64 = 20.0;
+
+fn settings(false_alarm: f64) -> LocatorSettings {
+    LocatorSettings { harmonics: 5, sidebands: 2, false_alarm, min_score: 6.0, min_second_score: 6.0, model_windows: false }
+}
+
+/// An outer-race family located in exponential noise of unit mean, with
+/// `lines[h − 1]` added at harmonic h of 20 Hz.
+fn family_in_noise(seed: u64, lines: &[f64], false_alarm: f64) -> Family {
+    let n = 4096;
+    let mut rng = rand_chacha::ChaCha12Rng::seed_from_u64(seed);
+    let mut power: Vec<f64> = (0..n).map(|_| -(1.0 - rng.random::<f64>()).ln()).collect();
+    for (i, &a) in lines.iter().enumerate() {
+        power[((i + 1) as f64 * F0 / DF).round() as usize] += a;
+    }
+    let complex: Vec<Complex<f64>> = power.iter().map(|&p| Complex::new(p.sqrt(), 0.0)).collect();
+    let envelope = vec![0.0; 2 * (n - 1)];
+    let view = SesView { complex: &complex, power: &power, envelope: &envelope, df: DF, fs_env: 2.0 * (n - 1) as f64 * DF, amp_scale: 1.0, max_bin: n - 2 };
+    let mut scratch = LocatorScratch::default();
+    let mut terms = Vec::new();
+    let mut fam = view.family(Fault::Outer, &Window::relative(F0, 0.15), None, &settings(false_alarm), &mut scratch, &mut terms);
+    super::super::diagnosis::score(std::slice::from_mut(&mut fam));
+    fam
+}
+
+#[test]
+fn a_comb_of_lines_each_short_of_significance_shows() {
+    let fam = family_in_noise(1, &[8.0; 5], 1e-3);
+    assert_eq!(fam.own_harmonics(), 0, "no line significant on its own: {:?}", fam.harmonics.iter().map(|l| l.excess_db).collect::<Vec<_>>());
+    assert!(fam.comb_shows() && fam.present(), "comb {:.1} dB", fam.comb_excess_db());
+    assert!((fam.fundamental_hz - F0).abs() < DF, "{}", fam.fundamental_hz);
+    assert!(fam.score >= fam.comb_worth, "score {:.1}", fam.score);
+}
+
+#[test]
+fn one_strong_line_is_not_a_comb() {
+    let fam = family_in_noise(2, &[400.0], 1e-3);
+    assert!(fam.harmonics[0].significant());
+    assert!(!fam.comb_shows() && !fam.present(), "comb {:.1} dB", fam.comb_excess_db());
+}
+
+#[test]
+fn noise_alone_shows_a_comb_no_more_often_than_alpha() {
+    // The comb is tested at α over the window's candidates: on noise it
+    // shows less often than α (at 10 %: 2 of 1000 spectra; tested at α
+    // per candidate instead, 84 of 1000 would).
+    for (alpha, most) in [(1e-3, 1), (0.1, 100)] {
+        let shown = (0..1000).filter(|&seed| family_in_noise(100 + seed, &[], alpha).comb_shows()).count();
+        assert!(shown <= most, "α {alpha}: {shown} of 1000 noise spectra show a comb");
+    }
+}
