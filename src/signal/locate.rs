@@ -149,6 +149,12 @@ fn comb_threshold(bins: usize, p: f64) -> f64 {
 /// Significant harmonics a family needs.
 const MIN_HARMONICS: usize = 2;
 
+/// Bins either side of h × a located fundamental where harmonic h is
+/// measured (a bin or so, and 0.2 % for jitter).
+fn line_radius(expected: f64, df: f64) -> usize {
+    2 + (0.002 * expected / df).ceil() as usize
+}
+
 /// Bins either side of a comb harmonic's centre searched for its line (±0.2 %).
 fn comb_radius(centre: f64, df: f64) -> usize {
     1 + (0.002 * centre / df).ceil() as usize
@@ -371,7 +377,7 @@ impl<'a> SesView<'a> {
         // Harmonic h (≠ the defining one) near `expected`: within r bins of it
         // (a bin or so and 0.2 % for jitter), its significance over the
         // positions searched (the window's, for the first two).
-        let radius = |expected: f64| 2 + (0.002 * expected / self.df).ceil() as usize;
+        let radius = |expected: f64| line_radius(expected, self.df);
         let searched = |h: usize, r: usize| if h <= 2 { window_bins * h } else { 2 * r + 1 };
         for h in 1..=s.harmonics {
             if h == order {
@@ -458,38 +464,7 @@ impl<'a> SesView<'a> {
         }
         family.claimed_by = vec![None; family.harmonics.len()];
         family.at_shaft = vec![false; family.harmonics.len()];
-        let orders = s.sidebands as i32;
-        let fm = f_mod.filter(|&fm| fm > 0.0);
-        let hi_lim = self.max_bin.min(self.power.len() - 1);
-        let mut counted = std::collections::HashSet::new();
-        family.comb = (0..family.harmonics.len())
-            .map(|i| {
-                let carrier = (i + 1) as f64 * f0;
-                let k0 = (carrier / self.df).round() as usize;
-                if k0 > hi_lim {
-                    return (0.0, 0);
-                }
-                let (mut energy, mut bins) = (0.0, 0);
-                for m in if fm.is_some() { -orders..=orders } else { 0..=0 } {
-                    let centre = carrier + m as f64 * fm.unwrap_or(0.0);
-                    if centre <= 2.0 * self.df {
-                        continue;
-                    }
-                    let (k, r) = ((centre / self.df).round() as usize, radius(centre));
-                    if k > hi_lim {
-                        continue;
-                    }
-                    let floor = self.floor(k, scratch);
-                    for j in k.saturating_sub(r).max(1)..=(k + r).min(hi_lim) {
-                        if counted.insert(j) {
-                            energy += self.power[j] / floor;
-                            bins += 1;
-                        }
-                    }
-                }
-                (energy, bins)
-            })
-            .collect();
+        family.comb = self.comb_energies(f0, family.harmonics.len(), f_mod, s.sidebands, scratch);
         // The comb was searched at half-bin steps over the window.
         family.comb_p = s.false_alarm / (2 * window_bins) as f64;
         family.comb_worth = s.min_score;
@@ -520,6 +495,37 @@ impl<'a> SesView<'a> {
         }
         family.side_claimed = vec![None; family.sidebands.len()];
         family
+    }
+
+    /// [`Family::comb`] of harmonics 1..=`count` of `f0`: the power over
+    /// the floor of every bin within [`line_radius`] of each harmonic and,
+    /// with a modulation, of its ±1…±`orders` orders; a bin counted once,
+    /// for the lowest harmonic reaching it.
+    fn comb_energies(&self, f0: f64, count: usize, f_mod: Option<f64>, orders: usize, scratch: &mut LocatorScratch) -> Vec<(f64, usize)> {
+        let hi_lim = self.max_bin.min(self.power.len() - 1);
+        let fm = f_mod.filter(|&fm| fm > 0.0);
+        let orders = if fm.is_some() { orders as i32 } else { 0 };
+        let mut counted = std::collections::HashSet::new();
+        (1..=count)
+            .map(|h| {
+                let (mut energy, mut bins) = (0.0, 0);
+                for m in -orders..=orders {
+                    let centre = h as f64 * f0 + m as f64 * fm.unwrap_or(0.0);
+                    let k = (centre / self.df).round() as usize;
+                    if centre <= 2.0 * self.df || k > hi_lim {
+                        continue;
+                    }
+                    let (floor, r) = (self.floor(k, scratch), line_radius(centre, self.df));
+                    for j in k.saturating_sub(r).max(1)..=(k + r).min(hi_lim) {
+                        if counted.insert(j) {
+                            energy += self.power[j] / floor;
+                            bins += 1;
+                        }
+                    }
+                }
+                (energy, bins)
+            })
+            .collect()
     }
 
     /// Locates a single line (FTF, shaft) in `window`.
