@@ -39,6 +39,9 @@ fn count(default: usize) -> usize {
 const SUBSET_RECORDS: usize = 320;
 const SUBSET_MIN_ACCURACY: f64 = 0.70;
 const MAX_FALSE_ALARM: f64 = 0.02;
+/// What the full benchmark's 4000 records measure, as README quotes it.
+const README_ACCURACY: f64 = 0.7605;
+const README_FALSE_ALARM: f64 = 0.0083;
 
 #[test]
 fn benchmark_subset() {
@@ -80,8 +83,13 @@ fn benchmark_full() {
     let analyzers = Analyzers::new(config());
     let t = std::time::Instant::now();
     let out = bench::evaluate(bench::EVALUATION_SET, 0..n, false, &analyzers);
-    let (text, _) = bench::table(&out, -6.0);
+    let (text, summary) = bench::table(&out, -6.0);
     eprintln!("{text}\n{n} records in {:.1} s", t.elapsed().as_secs_f64());
+    // The figures README and docs/envelope.md quote for the default 4000 records.
+    if n == 4000 {
+        assert!(summary.accuracy >= README_ACCURACY, "accuracy {:.2} % below the {:.1} % quoted", 100.0 * summary.accuracy, 100.0 * README_ACCURACY);
+        assert!(summary.false_alarm <= README_FALSE_ALARM, "healthy records called faulty {:.2} % above the {:.2} % quoted", 100.0 * summary.false_alarm, 100.0 * README_FALSE_ALARM);
+    }
     if std::env::var("BENCH_MISSES").is_ok() {
         for o in out.iter().filter(|o| !o.right).take(200) {
             let f: Vec<&str> = o.case.factors.iter().map(|f| f.1.as_str()).collect();
