@@ -64,6 +64,10 @@ pub(crate) struct Family {
     /// modulation orders (a bin counted once, for the lowest harmonic
     /// reaching it), and how many bins that is.
     pub comb: Vec<(f64, usize)>,
+    /// The same over a bin either side of each centre (a coherent train's
+    /// sharp lines, which the wider radius dilutes), with and without the
+    /// modulation orders.
+    pub comb_narrow: [Vec<(f64, usize)>; 2],
     /// Probability allowed to noise per candidate fundamental of the window
     /// (α over the positions the comb was searched at).
     pub comb_p: f64,
@@ -99,15 +103,23 @@ impl Family {
     }
     /// dB by which the comb of its own harmonics, the one that stands out
     /// most left out, exceeds what noise exceeds with probability α over the
-    /// window's candidates (Gamma tail of the bins summed; −∞: no bins).
+    /// window's candidates (Gamma tail of the bins summed; −∞: no bins): the
+    /// best of the wide comb and the narrow ones, each tested at that
+    /// probability shared among them.
     pub(crate) fn comb_excess_db(&self) -> f64 {
-        let own = || (0..self.comb.len()).filter(|&i| self.owns(i) && self.comb[i].1 > 0);
-        let strongest = own().max_by(|&a, &b| (self.comb[a].0 - self.comb[a].1 as f64).total_cmp(&(self.comb[b].0 - self.comb[b].1 as f64)));
-        let (energy, bins) = own().filter(|&i| Some(i) != strongest).fold((0.0, 0), |(e, n), i| (e + self.comb[i].0, n + self.comb[i].1));
-        if bins == 0 || self.comb_p <= 0.0 {
+        let variants = [&self.comb, &self.comb_narrow[0], &self.comb_narrow[1]];
+        let tried = variants.iter().filter(|c| !c.is_empty()).count().max(1) as f64;
+        variants.iter().map(|c| self.comb_variant_excess_db(c, self.comb_p / tried)).fold(f64::NEG_INFINITY, f64::max)
+    }
+    /// [`Family::comb_excess_db`] of one comb, at probability `p`.
+    fn comb_variant_excess_db(&self, comb: &[(f64, usize)], p: f64) -> f64 {
+        let own = || (0..comb.len()).filter(|&i| self.owns(i) && comb[i].1 > 0);
+        let strongest = own().max_by(|&a, &b| (comb[a].0 - comb[a].1 as f64).total_cmp(&(comb[b].0 - comb[b].1 as f64)));
+        let (energy, bins) = own().filter(|&i| Some(i) != strongest).fold((0.0, 0), |(e, n), i| (e + comb[i].0, n + comb[i].1));
+        if bins == 0 || p <= 0.0 {
             return f64::NEG_INFINITY;
         }
-        10.0 * (energy / comb_threshold(bins, self.comb_p)).max(1e-30).log10()
+        10.0 * (energy / comb_threshold(bins, p)).max(1e-30).log10()
     }
     /// The train shows as a comb: its own harmonics' bins together (with
     /// their sidebands), the harmonic that stands out most left out (one
@@ -364,6 +376,7 @@ impl<'a> SesView<'a> {
             line_score: 0.0,
             order_tracked: false,
             comb: Vec::new(),
+            comb_narrow: [Vec::new(), Vec::new()],
             comb_p: 0.0,
             comb_worth: 0.0,
         };
@@ -464,7 +477,12 @@ impl<'a> SesView<'a> {
         }
         family.claimed_by = vec![None; family.harmonics.len()];
         family.at_shaft = vec![false; family.harmonics.len()];
-        family.comb = self.comb_energies(f0, family.harmonics.len(), f_mod, s.sidebands, scratch);
+        let comb_count = family.harmonics.len();
+        family.comb = self.comb_energies(f0, comb_count, f_mod, s.sidebands, None, scratch);
+        family.comb_narrow = [
+            self.comb_energies(f0, comb_count, f_mod, s.sidebands, Some(1), scratch),
+            if f_mod.is_some_and(|fm| fm > 0.0) && s.sidebands > 0 { self.comb_energies(f0, comb_count, None, 0, Some(1), scratch) } else { Vec::new() },
+        ];
         // The comb was searched at half-bin steps over the window.
         family.comb_p = s.false_alarm / (2 * window_bins) as f64;
         family.comb_worth = s.min_score;
@@ -501,11 +519,12 @@ impl<'a> SesView<'a> {
     /// the floor of every bin within [`line_radius`] of each harmonic and,
     /// with a modulation, of its ±1…±`orders` orders; a bin counted once,
     /// for the lowest harmonic reaching it.
-    fn comb_energies(&self, f0: f64, count: usize, f_mod: Option<f64>, orders: usize, scratch: &mut LocatorScratch) -> Vec<(f64, usize)> {
+    fn comb_energies(&self, f0: f64, count: usize, f_mod: Option<f64>, orders: usize, radius: Option<usize>, scratch: &mut LocatorScratch) -> Vec<(f64, usize)> {
         let hi_lim = self.max_bin.min(self.power.len() - 1);
         let fm = f_mod.filter(|&fm| fm > 0.0);
         let orders = if fm.is_some() { orders as i32 } else { 0 };
-        let mut counted = std::collections::HashSet::new();
+        // The bin intervals already summed (a few dozen at most).
+        let mut counted: Vec<(usize, usize)> = Vec::with_capacity(count * (2 * orders as usize + 1));
         (1..=count)
             .map(|h| {
                 let (mut energy, mut bins) = (0.0, 0);
@@ -515,13 +534,15 @@ impl<'a> SesView<'a> {
                     if centre <= 2.0 * self.df || k > hi_lim {
                         continue;
                     }
-                    let (floor, r) = (self.floor(k, scratch), line_radius(centre, self.df));
-                    for j in k.saturating_sub(r).max(1)..=(k + r).min(hi_lim) {
-                        if counted.insert(j) {
+                    let (floor, r) = (self.floor(k, scratch), radius.unwrap_or_else(|| line_radius(centre, self.df)));
+                    let (lo, hi) = (k.saturating_sub(r).max(1), (k + r).min(hi_lim));
+                    for j in lo..=hi {
+                        if !counted.iter().any(|&(a, b)| a <= j && j <= b) {
                             energy += self.power[j] / floor;
                             bins += 1;
                         }
                     }
+                    counted.push((lo, hi));
                 }
                 (energy, bins)
             })

@@ -149,6 +149,7 @@ mod tests {
             line_score: 50.0,
             order_tracked: false,
             comb: Vec::new(),
+            comb_narrow: [Vec::new(), Vec::new()],
             comb_p: 0.0,
             comb_worth: 0.0,
         };

@@ -56,3 +56,18 @@ fn noise_alone_shows_a_comb_no_more_often_than_alpha() {
         assert!(shown <= most, "α {alpha}: {shown} of 1000 noise spectra show a comb");
     }
 }
+
+#[test]
+fn sharp_lines_show_in_the_narrow_comb_more_often_than_in_the_wide_one() {
+    // A coherent train's lines sit in one bin: summed over the wide radius
+    // (±3 bins here) each is diluted by six bins of noise (measured: the
+    // wide comb alone shows in 25 of 200, the best of the three in 89).
+    let (mut wide, mut best) = (0, 0);
+    for seed in 0..200 {
+        let fam = family_in_noise(1000 + seed, &[6.0; 5], 1e-3);
+        wide += (fam.comb_variant_excess_db(&fam.comb, fam.comb_p) > 0.0) as usize;
+        best += fam.comb_shows() as usize;
+    }
+    eprintln!("of 200 spectra, the wide comb alone shows in {wide}, the best of the three in {best}");
+    assert!(best >= 60 && best >= 2 * wide, "of 200: wide comb alone {wide}, best of the three {best}");
+}
