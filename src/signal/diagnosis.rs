@@ -195,6 +195,13 @@ pub(crate) fn claim(accepted: &Family, fam: &mut Family, df: f64) {
             fam.side_claimed[j] = Some(accepted.fault);
         }
     }
+    // A ball's strike-rate comb, as a sharp line at each of its harmonics would be.
+    for j in 0..fam.strikes_taken.len() {
+        let f = 2.0 * (j + 1) as f64 * fam.fundamental_hz;
+        if explains_hz(accepted, f, 0.9 * df + 5e-4 * f, 4) {
+            fam.strikes_taken[j] = true;
+        }
+    }
     score(std::slice::from_mut(fam));
 }
 
@@ -207,6 +214,11 @@ pub(crate) fn mark_shaft_harmonics(families: &mut [Family], shaft_hz: f64, df: f
         for (i, l) in f.harmonics.iter().enumerate() {
             let k = (l.freq_hz / shaft_hz).round();
             f.at_shaft[i] = k >= 1.0 && (l.freq_hz - k * shaft_hz).abs() <= 0.25 * df + 2e-4 * l.freq_hz;
+        }
+        for j in 0..f.strikes_taken.len() {
+            let c = 2.0 * (j + 1) as f64 * f.fundamental_hz;
+            let k = (c / shaft_hz).round();
+            f.strikes_taken[j] |= k >= 1.0 && (c - k * shaft_hz).abs() <= 0.25 * df + 2e-4 * c;
         }
     }
 }

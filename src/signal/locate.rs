@@ -68,6 +68,12 @@ pub(crate) struct Family {
     /// sharp lines, which the wider radius dilutes), with and without the
     /// modulation orders.
     pub comb_narrow: [Vec<(f64, usize)>; 2],
+    /// A ball's narrow comb of its strike rate 2 × BSF alone, to as many
+    /// harmonics of it as the races' combs reach of theirs (with ±FTF), and
+    /// which of those harmonics another family's pattern or a shaft
+    /// harmonic takes.
+    pub comb_strikes: Vec<(f64, usize)>,
+    pub strikes_taken: Vec<bool>,
     /// Probability allowed to noise per candidate fundamental of the window
     /// (α over the positions the comb was searched at).
     pub comb_p: f64,
@@ -108,12 +114,15 @@ impl Family {
     /// probability shared among them.
     pub(crate) fn comb_excess_db(&self) -> f64 {
         let variants = [&self.comb, &self.comb_narrow[0], &self.comb_narrow[1]];
-        let tried = variants.iter().filter(|c| !c.is_empty()).count().max(1) as f64;
-        variants.iter().map(|c| self.comb_variant_excess_db(c, self.comb_p / tried)).fold(f64::NEG_INFINITY, f64::max)
+        let tried = (variants.iter().filter(|c| !c.is_empty()).count() + (!self.comb_strikes.is_empty()) as usize).max(1) as f64;
+        let own = |i: usize| self.owns(i);
+        let strike_own = |j: usize| (2 * j + 1 >= self.harmonics.len() || self.owns(2 * j + 1)) && !self.strikes_taken.get(j).copied().unwrap_or(true);
+        let best = variants.iter().map(|c| self.comb_variant_excess_db(c, &own, self.comb_p / tried)).fold(f64::NEG_INFINITY, f64::max);
+        best.max(self.comb_variant_excess_db(&self.comb_strikes, &strike_own, self.comb_p / tried))
     }
     /// [`Family::comb_excess_db`] of one comb, at probability `p`.
-    fn comb_variant_excess_db(&self, comb: &[(f64, usize)], p: f64) -> f64 {
-        let own = || (0..comb.len()).filter(|&i| self.owns(i) && comb[i].1 > 0);
+    fn comb_variant_excess_db(&self, comb: &[(f64, usize)], owns: &dyn Fn(usize) -> bool, p: f64) -> f64 {
+        let own = || (0..comb.len()).filter(|&i| owns(i) && comb[i].1 > 0);
         let strongest = own().max_by(|&a, &b| (comb[a].0 - comb[a].1 as f64).total_cmp(&(comb[b].0 - comb[b].1 as f64)));
         let (energy, bins) = own().filter(|&i| Some(i) != strongest).fold((0.0, 0), |(e, n), i| (e + comb[i].0, n + comb[i].1));
         if bins == 0 || p <= 0.0 {
@@ -377,6 +386,8 @@ impl<'a> SesView<'a> {
             order_tracked: false,
             comb: Vec::new(),
             comb_narrow: [Vec::new(), Vec::new()],
+            comb_strikes: Vec::new(),
+            strikes_taken: Vec::new(),
             comb_p: 0.0,
             comb_worth: 0.0,
         };
@@ -483,6 +494,10 @@ impl<'a> SesView<'a> {
             self.comb_energies(f0, comb_count, f_mod, s.sidebands, Some(1), scratch),
             if f_mod.is_some_and(|fm| fm > 0.0) && s.sidebands > 0 { self.comb_energies(f0, comb_count, None, 0, Some(1), scratch) } else { Vec::new() },
         ];
+        if fault == Fault::Ball {
+            family.comb_strikes = self.comb_energies(2.0 * f0, s.harmonics, f_mod, s.sidebands, Some(1), scratch);
+            family.strikes_taken = vec![false; family.comb_strikes.len()];
+        }
         // The comb was searched at half-bin steps over the window.
         family.comb_p = s.false_alarm / (2 * window_bins) as f64;
         family.comb_worth = s.min_score;

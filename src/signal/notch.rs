@@ -150,6 +150,8 @@ mod tests {
             order_tracked: false,
             comb: Vec::new(),
             comb_narrow: [Vec::new(), Vec::new()],
+            comb_strikes: Vec::new(),
+            strikes_taken: Vec::new(),
             comb_p: 0.0,
             comb_worth: 0.0,
         };

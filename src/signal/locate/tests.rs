@@ -14,6 +14,11 @@ fn settings(false_alarm: f64) -> LocatorSettings {
 /// An outer-race family located in exponential noise of unit mean, with
 /// `lines[h − 1]` added at harmonic h of 20 Hz.
 fn family_in_noise(seed: u64, lines: &[f64], false_alarm: f64) -> Family {
+    family_of(Fault::Outer, seed, lines, false_alarm)
+}
+
+/// As [`family_in_noise`], for `fault`'s family (its fundamental 20 Hz).
+fn family_of(fault: Fault, seed: u64, lines: &[f64], false_alarm: f64) -> Family {
     let n = 4096;
     let mut rng = rand_chacha::ChaCha12Rng::seed_from_u64(seed);
     let mut power: Vec<f64> = (0..n).map(|_| -(1.0 - rng.random::<f64>()).ln()).collect();
@@ -25,7 +30,7 @@ fn family_in_noise(seed: u64, lines: &[f64], false_alarm: f64) -> Family {
     let view = SesView { complex: &complex, power: &power, envelope: &envelope, df: DF, fs_env: 2.0 * (n - 1) as f64 * DF, amp_scale: 1.0, max_bin: n - 2 };
     let mut scratch = LocatorScratch::default();
     let mut terms = Vec::new();
-    let mut fam = view.family(Fault::Outer, &Window::relative(F0, 0.15), None, &settings(false_alarm), &mut scratch, &mut terms);
+    let mut fam = view.family(fault, &Window::relative(F0, 0.15), None, &settings(false_alarm), &mut scratch, &mut terms);
     super::super::diagnosis::score(std::slice::from_mut(&mut fam));
     fam
 }
@@ -54,6 +59,8 @@ fn noise_alone_shows_a_comb_no_more_often_than_alpha() {
     for (alpha, most) in [(1e-3, 1), (0.1, 100)] {
         let shown = (0..1000).filter(|&seed| family_in_noise(100 + seed, &[], alpha).comb_shows()).count();
         assert!(shown <= most, "α {alpha}: {shown} of 1000 noise spectra show a comb");
+        let balls = (0..1000).filter(|&seed| family_of(Fault::Ball, 5000 + seed, &[], alpha).comb_shows()).count();
+        assert!(balls <= most, "α {alpha}: a ball's combs show in {balls} of 1000 noise spectra");
     }
 }
 
@@ -65,9 +72,27 @@ fn sharp_lines_show_in_the_narrow_comb_more_often_than_in_the_wide_one() {
     let (mut wide, mut best) = (0, 0);
     for seed in 0..200 {
         let fam = family_in_noise(1000 + seed, &[6.0; 5], 1e-3);
-        wide += (fam.comb_variant_excess_db(&fam.comb, fam.comb_p) > 0.0) as usize;
+        wide += (fam.comb_variant_excess_db(&fam.comb, &|i| fam.owns(i), fam.comb_p) > 0.0) as usize;
         best += fam.comb_shows() as usize;
     }
     eprintln!("of 200 spectra, the wide comb alone shows in {wide}, the best of the three in {best}");
     assert!(best >= 60 && best >= 2 * wide, "of 200: wide comb alone {wide}, best of the three {best}");
+}
+
+#[test]
+fn a_balls_strike_rate_comb_reaches_its_higher_harmonics() {
+    // Lines at 2, 4, …, 10 × BSF: the combs over BSF's first five harmonics
+    // hold two of them (one left out as the strongest), the strike-rate
+    // comb all five (measured: 0 and 133 of 200 show).
+    let lines: Vec<f64> = (1..=10).map(|h| if h % 2 == 0 { 7.0 } else { 0.0 }).collect();
+    let (mut bsf_combs, mut best) = (0, 0);
+    for seed in 0..200 {
+        let fam = family_of(Fault::Ball, 3000 + seed, &lines, 1e-3);
+        let own = |i: usize| fam.owns(i);
+        let p = fam.comb_p / 4.0;
+        bsf_combs += [&fam.comb, &fam.comb_narrow[0], &fam.comb_narrow[1]].iter().any(|c| fam.comb_variant_excess_db(c, &own, p) > 0.0) as usize;
+        best += fam.comb_shows() as usize;
+    }
+    eprintln!("of 200 spectra, BSF's combs show in {bsf_combs}, the best with the strike-rate comb in {best}");
+    assert!(best >= 80 && 2 * bsf_combs <= best, "of 200: BSF's combs {bsf_combs}, with the strike-rate comb {best}");
 }
