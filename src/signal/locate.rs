@@ -73,6 +73,7 @@ pub(crate) struct Family {
     /// which of those harmonics another family's pattern or a shaft
     /// harmonic takes.
     pub comb_strikes: Vec<(f64, usize)>,
+    /// `true` where harmonic j + 1 of the strike rate is taken.
     pub strikes_taken: Vec<bool>,
     /// Probability allowed to noise per candidate fundamental of the window
     /// (α over the positions the comb was searched at).
@@ -110,8 +111,8 @@ impl Family {
     /// dB by which the comb of its own harmonics, the one that stands out
     /// most left out, exceeds what noise exceeds with probability α over the
     /// window's candidates (Gamma tail of the bins summed; −∞: no bins): the
-    /// best of the wide comb and the narrow ones, each tested at that
-    /// probability shared among them.
+    /// best of the wide comb, the narrow ones and a ball's strike-rate comb,
+    /// each tested at that probability shared among them.
     pub(crate) fn comb_excess_db(&self) -> f64 {
         let variants = [&self.comb, &self.comb_narrow[0], &self.comb_narrow[1]];
         let tried = (variants.iter().filter(|c| !c.is_empty()).count() + (!self.comb_strikes.is_empty()) as usize).max(1) as f64;
