@@ -84,6 +84,32 @@ pub(crate) struct Family {
 }
 
 impl Family {
+    /// A family searched for at `expected_hz` and not (yet) located: no
+    /// lines, no comb, no score.
+    pub(crate) fn unlocated(fault: Fault, expected_hz: f64, modulation_label: &'static str, modulation_hz: Option<f64>) -> Family {
+        Family {
+            fault,
+            expected_hz,
+            fundamental_hz: expected_hz,
+            harmonics: Vec::new(),
+            claimed_by: Vec::new(),
+            at_shaft: Vec::new(),
+            sidebands: Vec::new(),
+            side_claimed: Vec::new(),
+            modulation_label,
+            modulation_hz,
+            pattern_modulation_hz: None,
+            score: 0.0,
+            line_score: 0.0,
+            order_tracked: false,
+            comb: Vec::new(),
+            comb_narrow: [Vec::new(), Vec::new()],
+            comb_strikes: Vec::new(),
+            strikes_taken: Vec::new(),
+            comb_p: 0.0,
+            comb_worth: 0.0,
+        }
+    }
     /// Whether a line that defines the family is significant and its own:
     /// the fundamental or its second harmonic; for balls the strike rate
     /// 2 × BSF itself (BSF and the odd lines come from the difference of
@@ -370,28 +396,7 @@ impl<'a> SesView<'a> {
         s: &LocatorSettings,
         scratch: &mut LocatorScratch,
     ) -> Family {
-        let mut family = Family {
-            fault,
-            expected_hz: window.expected_hz,
-            fundamental_hz: window.expected_hz,
-            harmonics: Vec::new(),
-            claimed_by: Vec::new(),
-            at_shaft: Vec::new(),
-            sidebands: Vec::new(),
-            side_claimed: Vec::new(),
-            modulation_label: modulation.map(|m| m.0).unwrap_or(""),
-            modulation_hz: modulation.map(|m| m.1),
-            pattern_modulation_hz: None,
-            score: 0.0,
-            line_score: 0.0,
-            order_tracked: false,
-            comb: Vec::new(),
-            comb_narrow: [Vec::new(), Vec::new()],
-            comb_strikes: Vec::new(),
-            strikes_taken: Vec::new(),
-            comb_p: 0.0,
-            comb_worth: 0.0,
-        };
+        let mut family = Family::unlocated(fault, window.expected_hz, modulation.map(|m| m.0).unwrap_or(""), modulation.map(|m| m.1));
         let (Some((order, k)), Some((lo, hi, _))) = (choice, self.candidates(window)) else { return family };
         let f_mod = modulation.map(|m| m.1);
         let window_bins = ((hi - lo) / self.df).ceil() as usize + 1;

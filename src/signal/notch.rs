@@ -134,26 +134,12 @@ mod tests {
             width_bins: 2 * h,
         };
         let fam = Family {
-            fault: Fault::Outer,
-            expected_hz: 20.0,
-            fundamental_hz: 20.0,
             harmonics: (1..=5).map(line).collect(),
             claimed_by: vec![None; 5],
             at_shaft: vec![false; 5],
-            sidebands: Vec::new(),
-            side_claimed: Vec::new(),
-            modulation_label: "",
-            modulation_hz: None,
-            pattern_modulation_hz: None,
             score: 50.0,
             line_score: 50.0,
-            order_tracked: false,
-            comb: Vec::new(),
-            comb_narrow: [Vec::new(), Vec::new()],
-            comb_strikes: Vec::new(),
-            strikes_taken: Vec::new(),
-            comb_p: 0.0,
-            comb_worth: 0.0,
+            ..Family::unlocated(Fault::Outer, 20.0, "", None)
         };
         let mut scratch = LocatorScratch::default();
         let out = without_family(&view, &fam, &mut scratch);
