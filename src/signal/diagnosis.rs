@@ -197,7 +197,7 @@ pub(crate) fn claim(accepted: &Family, fam: &mut Family, df: f64) {
     }
     // A ball's strike-rate comb, as a sharp line at each of its harmonics would be.
     for j in 0..fam.strikes_taken.len() {
-        let f = 2.0 * (j + 1) as f64 * fam.fundamental_hz;
+        let f = fam.strike_hz(j);
         if explains_hz(accepted, f, 0.9 * df + 5e-4 * f, 4) {
             fam.strikes_taken[j] = true;
         }
@@ -210,15 +210,16 @@ pub(crate) fn claim(accepted: &Family, fam: &mut Family, df: f64) {
 /// frequencies are only known kinematically (a model's narrow window is
 /// trusted instead).
 pub(crate) fn mark_shaft_harmonics(families: &mut [Family], shaft_hz: f64, df: f64) {
+    let on_shaft = |hz: f64| {
+        let k = (hz / shaft_hz).round();
+        k >= 1.0 && (hz - k * shaft_hz).abs() <= 0.25 * df + 2e-4 * hz
+    };
     for f in families.iter_mut() {
         for (i, l) in f.harmonics.iter().enumerate() {
-            let k = (l.freq_hz / shaft_hz).round();
-            f.at_shaft[i] = k >= 1.0 && (l.freq_hz - k * shaft_hz).abs() <= 0.25 * df + 2e-4 * l.freq_hz;
+            f.at_shaft[i] = on_shaft(l.freq_hz);
         }
         for j in 0..f.strikes_taken.len() {
-            let c = 2.0 * (j + 1) as f64 * f.fundamental_hz;
-            let k = (c / shaft_hz).round();
-            f.strikes_taken[j] |= k >= 1.0 && (c - k * shaft_hz).abs() <= 0.25 * df + 2e-4 * c;
+            f.strikes_taken[j] |= on_shaft(f.strike_hz(j));
         }
     }
 }

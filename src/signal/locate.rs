@@ -168,6 +168,10 @@ impl Family {
         let defining = if self.fault == Fault::Ball { self.owns(1) && self.comb.len() > 1 } else { self.owns(0) || self.owns(1) };
         defining && self.comb_excess_db() > 0.0
     }
+    /// Harmonic j + 1 of a ball's strike rate 2 × BSF (its strike-rate comb's centre j).
+    pub(crate) fn strike_hz(&self, j: usize) -> f64 {
+        2.0 * (j + 1) as f64 * self.fundamental_hz
+    }
     /// Whether harmonic index `i` (h − 1) belongs to this family.
     pub fn owns(&self, i: usize) -> bool {
         self.claimed_by.get(i).is_some_and(|c| c.is_none()) && !self.at_shaft.get(i).copied().unwrap_or(false)
