@@ -40,7 +40,7 @@ const SUBSET_RECORDS: usize = 320;
 const SUBSET_MIN_ACCURACY: f64 = 0.70;
 const MAX_FALSE_ALARM: f64 = 0.02;
 /// What the full benchmark's 4000 records measure, as README quotes it.
-const README_ACCURACY: f64 = 0.7730;
+const README_ACCURACY: f64 = 0.7785;
 const README_FALSE_ALARM: f64 = 0.0114;
 
 #[test]
@@ -90,8 +90,8 @@ fn benchmark_full() {
         assert!(summary.accuracy >= README_ACCURACY, "accuracy {:.2} % below the {:.1} % quoted", 100.0 * summary.accuracy, 100.0 * README_ACCURACY);
         assert!(summary.false_alarm <= README_FALSE_ALARM, "healthy records called faulty {:.2} % above the {:.2} % quoted", 100.0 * summary.false_alarm, 100.0 * README_FALSE_ALARM);
     }
-    if std::env::var("BENCH_MISSES").is_ok() {
-        for o in out.iter().filter(|o| !o.right).take(200) {
+    if let Ok(limit) = std::env::var("BENCH_MISSES") {
+        for o in out.iter().filter(|o| !o.right).take(limit.parse().unwrap_or(200)) {
             let f: Vec<&str> = o.case.factors.iter().map(|f| f.1.as_str()).collect();
             eprintln!(
                 "MISS {} {} -> {:?} scores {:.1?} band {:.0?} {:?} {:?}",
@@ -153,7 +153,11 @@ fn show() {
         let rec = case.spec.generate();
         let f = bench::faults(&rec);
         eprintln!("== record {i}: {:?}\n   truth {:?}\n   faults {:?}\n   spec {:?}", case.factors, rec.truth, f, case.spec);
-        match Analyzer::new(rec.signal.len(), case.spec.fs, config()).unwrap().analyze(&rec.signal, &f) {
+        let cfg = match bench::oracle_band(&case, &f) {
+            Some(band) => ballpass::signal::config::EnvelopeConfig { band, ..config() },
+            None => config(),
+        };
+        match Analyzer::new(rec.signal.len(), case.spec.fs, cfg).unwrap().analyze(&rec.signal, &f) {
             Ok(r) => eprintln!(
                 "   band {:?} K {:.2} clipped {:.5} -> {:?} {:?}\n   {:#?}\n   {:?}",
                 r.band_hz,

@@ -2,7 +2,9 @@
 //!
 //! **Scores and diagnosis.** A family's score is the sum of the excesses of
 //! its harmonics plus half those of its sidebands (±shaft for the inner race,
-//! ±FTF for balls). A line two families both explain goes to the family
+//! ±FTF for balls) and, for balls, of the cage line FTF itself (a ball's
+//! strikes come and go with its passes through the load zone, once per cage
+//! revolution). A line two families both explain goes to the family
 //! whose fundamental deviates least from its kinematic value. A family
 //! scores only if its fundamental (or, for balls, BSF or 2×BSF) is
 //! significant and its own. The diagnosis is the family with the highest
@@ -134,7 +136,8 @@ fn explained_evidence(fam: &Family, other: &Family, df: f64) -> f64 {
 /// others, which are scored again. A ball fault's comb at BSF contains an
 /// alias at 2 × BSF but not the other way round, so the ball is chosen; an
 /// outer-race train and a ball alias at BPFO / 2 explain each other's lines
-/// alike, and the richer comb of its own (the outer race's) wins. A second
+/// alike: a ball alias without its cage line is not the train, and else
+/// the one nearer its expected value is. A second
 /// fault keeps the lines that are not on the first's pattern.
 ///
 /// With the model's windows (`model`), both expected values of such a pair
@@ -153,8 +156,9 @@ pub(crate) fn resolve(families: &mut [Family], df: f64, model: bool) {
             .expect("open is not empty");
         // Two families that explain (nearly) all of each other's evidence
         // are one train seen twice (an outer-race train and a ball alias at
-        // BPFO / 2 whose odd lines are absent): the one nearer its expected
-        // value is the train. Only the harmonics are compared: ±FTF
+        // BPFO / 2 whose odd lines are absent): a ball without its cage line
+        // loses, then the one nearer its expected value is the train. Only
+        // the harmonics are compared: ±FTF
         // sidebands are not a ball's alone, since unequal ball spacing
         // modulates an outer-race train at the cage speed too.
         let own = |a: usize| explained_carriers(&families[a], &families[a], df).max(1e-9);
@@ -170,7 +174,11 @@ pub(crate) fn resolve(families: &mut [Family], df: f64, model: bool) {
                 if model {
                     families[b].own_harmonics().cmp(&families[a].own_harmonics()).then(nearer)
                 } else {
-                    nearer
+                    // A ball predicts its cage line (its strikes come and go
+                    // with the load zone); without it, the race's train is the
+                    // simpler account of the same lines.
+                    let uncaged_ball = |f: &Family| f.fault == Fault::Ball && !f.cage_counts();
+                    uncaged_ball(&families[a]).cmp(&uncaged_ball(&families[b])).then(nearer)
                 }
             })
             .unwrap_or(best);
@@ -195,6 +203,7 @@ pub(crate) fn claim(accepted: &Family, fam: &mut Family, df: f64) {
             fam.side_claimed[j] = Some(accepted.fault);
         }
     }
+    fam.cage_taken |= fam.cage.is_some_and(|l| on_pattern(accepted, &l, df));
     // A ball's strike-rate comb, as a sharp line at each of its harmonics would be.
     for j in 0..fam.strikes_taken.len() {
         let f = fam.strike_hz(j);
@@ -240,7 +249,9 @@ pub(crate) fn score(families: &mut [Family]) {
             .filter(|(j, (h, _, _, _))| f.owns(*h as usize - 1) && f.side_claimed[*j].is_none())
             .map(|(_, (_, _, l, _))| l.excess_db.max(0.0))
             .sum();
-        f.line_score = carriers + 0.5 * sides;
+        // The cage line counts as a sideband does (it is the modulation's own line).
+        let cage = f.cage.filter(|l| f.cage_counts() && l.excess_db > 0.0).map_or(0.0, |l| l.excess_db);
+        f.line_score = carriers + 0.5 * (sides + cage);
         // A comb that shows is a detection at α of its own: it is worth the
         // threshold score and its excess above noise's level.
         f.score = if f.comb_shows() { f.line_score.max(f.comb_worth + f.comb_excess_db()) } else { f.line_score };
@@ -300,5 +311,64 @@ pub(crate) fn diagnose(families: &[Family], min_score: f64, min_second_score: f6
             (Diagnosis::None, detected, evidence)
         }
         (None, None) => (Diagnosis::None, detected, evidence),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn line(freq_hz: f64, excess_db: f64) -> Line {
+        Line { bin: freq_hz as usize, freq_hz, amplitude: 1.0, snr_db: excess_db + 10.0, excess_db, var_hz2: 0.0, tracked: false, snr_total: 0.0, diffusion: f64::NAN, width_bins: 1 }
+    }
+
+    /// A ball whose strike rate 2 × BSF shows alone (BSF and the other
+    /// harmonics short of significance) is present with its cage line, and
+    /// scores half that line's excess, as a sideband does; a cage line on an
+    /// accepted family's pattern is not its own.
+    #[test]
+    fn the_cage_line_is_a_ball_families_evidence() {
+        let (bsf, ftf) = (27.7, 5.22);
+        let harmonics = vec![line(bsf, -2.0), line(2.0 * bsf, 6.0), line(3.0 * bsf, -1.0), line(4.0 * bsf, -3.0)];
+        let alone = Family { claimed_by: vec![None; 4], at_shaft: vec![false; 4], harmonics, ..Family::unlocated(Fault::Ball, bsf, "FTF", Some(ftf)) };
+        let mut fams = [alone.clone(), Family { cage: Some(line(ftf, 8.0)), ..alone.clone() }];
+        score(&mut fams);
+        assert!(!fams[0].present() && fams[0].score == 0.0, "2 × BSF alone is one line: {}", fams[0].score);
+        assert!(fams[1].present() && (fams[1].score - (6.0 + 4.0)).abs() < 1e-9, "with its cage line: {}", fams[1].score);
+        // An accepted outer-race train whose harmonic lies at FTF's place takes it.
+        let outer = Family { claimed_by: vec![None; 2], at_shaft: vec![false; 2], harmonics: vec![line(ftf, 20.0), line(2.0 * ftf, 20.0)], ..Family::unlocated(Fault::Outer, ftf, "", None) };
+        let mut taken = Family { cage: Some(line(ftf, 8.0)), ..alone };
+        claim(&outer, &mut taken, 1.0);
+        assert!(!taken.present() && taken.score == 0.0);
+    }
+
+    /// One train seen twice: an outer-race train at 313.6 Hz (expected 330,
+    /// −5 %) and a ball alias at BSF = 156.8 Hz (expected 150.3, +4.3 %) whose
+    /// odd lines are absent. With kinematic windows the alias without its
+    /// cage line loses, though nearer; with its cage line it is the train.
+    #[test]
+    fn a_ball_alias_without_its_cage_line_is_not_the_train() {
+        let rate = 313.6;
+        let outer = Family {
+            claimed_by: vec![None; 3],
+            at_shaft: vec![false; 3],
+            harmonics: (1..=3).map(|h| line(h as f64 * rate, 15.0)).collect(),
+            fundamental_hz: rate,
+            ..Family::unlocated(Fault::Outer, 330.0, "", None)
+        };
+        let ball = Family {
+            claimed_by: vec![None; 4],
+            at_shaft: vec![false; 4],
+            harmonics: (1..=4).map(|h| line(h as f64 * rate / 2.0, if h % 2 == 0 { 15.0 } else { -3.0 })).collect(),
+            fundamental_hz: rate / 2.0,
+            ..Family::unlocated(Fault::Ball, 150.3, "FTF", Some(23.6))
+        };
+        let detected = |ball: &Family| {
+            let mut fams = [outer.clone(), ball.clone()];
+            resolve(&mut fams, 1.0, false);
+            fams.iter().filter(|f| f.score > 0.0).map(|f| f.fault).collect::<Vec<_>>()
+        };
+        assert_eq!(detected(&ball), vec![Fault::Outer]);
+        assert_eq!(detected(&Family { cage: Some(line(23.6, 5.0)), ..ball }), vec![Fault::Ball]);
     }
 }

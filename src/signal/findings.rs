@@ -26,9 +26,12 @@ pub(super) fn locate(view: &SesView, f: &FaultFrequencies, search: &Search, s: &
     let mut terms = std::mem::take(&mut scratch.comb_terms);
     // With the model's cage line, an outer-race train's ±FTF sidebands are its own.
     let outer_pattern = search.ftf_predicted.map(|p| p.hz);
+    let cage = ftf.filter(|l| l.significant());
     let with_pattern = |mut fam: Family| {
-        if fam.fault == Fault::Outer {
-            fam.pattern_modulation_hz = outer_pattern;
+        match fam.fault {
+            Fault::Outer => fam.pattern_modulation_hz = outer_pattern,
+            Fault::Ball => fam.cage = cage,
+            Fault::Inner => {}
         }
         fam
     };
@@ -164,6 +167,7 @@ fn retrack(
         let Some(&(_, window, modulation)) = targets.iter().find(|t| t.0 == fam.fault) else { continue };
         let Some(mut tracked) = view.family_tracked(fam, window, modulation, without, s, scratch) else { continue };
         tracked.pattern_modulation_hz = fam.pattern_modulation_hz;
+        tracked.cage = fam.cage;
         if let Some(shaft) = shaft_hz {
             diagnosis::mark_shaft_harmonics(std::slice::from_mut(&mut tracked), shaft, view.df);
         }

@@ -229,19 +229,21 @@ pub fn detected(r: &Report) -> Vec<Fault> {
     r.detected.clone()
 }
 
+/// Development aid: with BENCH_ORACLE_BAND=1, the band the record's resonance really
+/// occupies (what band selection should find), to tell selection misses from the rest.
+pub fn oracle_band(case: &Case, f: &FaultFrequencies) -> Option<ballpass::signal::config::Band> {
+    std::env::var("BENCH_ORACLE_BAND").ok()?;
+    let fr = case.spec.resonance_hz;
+    let half = (1.5 * fr / case.spec.q).max(4.0 * f.highest().1);
+    Some(ballpass::signal::config::Band::Fixed { lo_hz: (fr - half).max(1.0), hi_hz: (fr + half).min(0.499 * case.spec.fs) })
+}
+
 pub fn evaluate_one(case: &Case, analyzers: &Analyzers) -> Outcome {
     let rec = case.spec.generate();
     let f = faults(&rec);
-    // Development aid: BENCH_ORACLE_BAND=1 demodulates the band the record's resonance really
-    // occupies (what band selection should find), to tell selection misses from the rest.
-    let an = match std::env::var("BENCH_ORACLE_BAND") {
-        Ok(_) => {
-            let fr = case.spec.resonance_hz;
-            let half = (1.5 * fr / case.spec.q).max(4.0 * f.highest().1);
-            let band = ballpass::signal::config::Band::Fixed { lo_hz: (fr - half).max(1.0), hi_hz: (fr + half).min(0.499 * case.spec.fs) };
-            Arc::new(Analyzer::new(rec.signal.len(), case.spec.fs, EnvelopeConfig { band, ..analyzers.cfg.clone() }).expect("analyzer"))
-        }
-        Err(_) => analyzers.get(rec.signal.len(), case.spec.fs),
+    let an = match oracle_band(case, &f) {
+        Some(band) => Arc::new(Analyzer::new(rec.signal.len(), case.spec.fs, EnvelopeConfig { band, ..analyzers.cfg.clone() }).expect("analyzer")),
+        None => analyzers.get(rec.signal.len(), case.spec.fs),
     };
     let periodic = case.spec.timing.iid == 0.0 && case.spec.timing.wander == 0.0;
     match an.analyze(&rec.signal, &f) {

@@ -33,6 +33,13 @@ pub(crate) struct Family {
     pub score: f64,
     /// The part of `score` its lines give, each significant on its own.
     pub line_score: f64,
+    /// A ball's cage line: the FTF line itself, significant, where the
+    /// train's strikes come and go with the ball's passes through the load
+    /// zone (once per cage revolution); its squared envelope then holds the
+    /// modulation's own line, whatever is left of the carrier's.
+    pub cage: Option<Line>,
+    /// The cage line lies on an accepted family's pattern.
+    pub cage_taken: bool,
     /// Located in the envelope order-tracked on its own rate ([`crate::signal::order`]).
     pub order_tracked: bool,
     /// Harmonic h (index h − 1) as the comb sees it: the power over the
@@ -78,6 +85,8 @@ impl Family {
             pattern_modulation_hz: None,
             score: 0.0,
             line_score: 0.0,
+            cage: None,
+            cage_taken: false,
             order_tracked: false,
             comb: Vec::new(),
             comb_narrow: [Vec::new(), Vec::new()],
@@ -104,12 +113,12 @@ impl Family {
         (0..self.harmonics.len()).filter(|&i| self.owns(i) && self.harmonics[i].significant()).count()
     }
     /// A family is present only with a defining line and a second harmonic
-    /// (one line alone, with sidebands or not, is what two tones a given
+    /// (for a ball, or its cage line) (one line alone, with sidebands or not, is what two tones a given
     /// distance apart make, or a tone beside a gear's sideband family, not
     /// a train of impacts, whose squared envelope has harmonics), or when it
     /// shows as a comb ([`Family::comb_shows`]).
     pub fn present(&self) -> bool {
-        (self.fundamental_significant() && self.own_harmonics() >= MIN_HARMONICS) || self.comb_shows()
+        (self.fundamental_significant() && self.own_harmonics() + (self.fault == Fault::Ball && self.cage_counts()) as usize >= MIN_HARMONICS) || self.comb_shows()
     }
     /// dB by which the comb of its own harmonics, the one that stands out
     /// most left out, exceeds what noise exceeds with probability α over the
@@ -144,6 +153,10 @@ impl Family {
     pub(crate) fn comb_shows(&self) -> bool {
         let defining = if self.fault == Fault::Ball { self.owns(1) && self.comb.len() > 1 } else { self.owns(0) || self.owns(1) };
         defining && self.comb_excess_db() > 0.0
+    }
+    /// The cage line is significant and this family's own.
+    pub(crate) fn cage_counts(&self) -> bool {
+        !self.cage_taken && self.cage.is_some_and(|l| l.significant())
     }
     /// Harmonic j + 1 of a ball's strike rate 2 × BSF (its strike-rate comb's centre j).
     pub(crate) fn strike_hz(&self, j: usize) -> f64 {
