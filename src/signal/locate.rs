@@ -24,9 +24,8 @@ pub(crate) struct LocatorSettings {
     pub false_alarm: f64,
     pub min_score: f64,
     pub min_second_score: f64,
-    /// The windows are the model's, a few bins wide: a fundamental refined
-    /// out of its window, or a harmonic off the settled fundamental's
-    /// pattern, is not the train searched for.
+    /// The windows are the model's, a few bins wide: a harmonic off the
+    /// settled fundamental's pattern is not the train searched for.
     pub model_windows: bool,
 }
 
@@ -305,9 +304,11 @@ impl<'a> SesView<'a> {
         }
         family.fundamental_hz = f0;
         // A fundamental refined out of its window (a defining line at the
-        // window's edge, tracked onto a stronger line beside it) is not the
-        // line searched for: the family is absent.
-        if s.model_windows && !window.contains(f0) {
+        // window's edge, tracked onto a stronger line beside it, or the
+        // comb's best candidate on the edge, climbing towards a line beyond
+        // it) is not the line searched for: the family is absent. The
+        // kinematic windows already hold the slip a fault's rate can have.
+        if !window.contains(f0) {
             family.harmonics.clear();
             return family;
         }

@@ -19,11 +19,17 @@ fn family_in_noise(seed: u64, lines: &[f64], false_alarm: f64) -> Family {
 
 /// As [`family_in_noise`], for `fault`'s family (its fundamental 20 Hz).
 fn family_of(fault: Fault, seed: u64, lines: &[f64], false_alarm: f64) -> Family {
+    family_at(fault, seed, F0, lines, false_alarm)
+}
+
+/// As [`family_of`], the lines at harmonic h of `rate` Hz (the window's
+/// expected value still 20 Hz, ±15 %).
+fn family_at(fault: Fault, seed: u64, rate: f64, lines: &[f64], false_alarm: f64) -> Family {
     let n = 4096;
     let mut rng = rand_chacha::ChaCha12Rng::seed_from_u64(seed);
     let mut power: Vec<f64> = (0..n).map(|_| -(1.0 - rng.random::<f64>()).ln()).collect();
     for (i, &a) in lines.iter().enumerate() {
-        power[((i + 1) as f64 * F0 / DF).round() as usize] += a;
+        power[((i + 1) as f64 * rate / DF).round() as usize] += a;
     }
     let complex: Vec<Complex<f64>> = power.iter().map(|&p| Complex::new(p.sqrt(), 0.0)).collect();
     let envelope = vec![0.0; 2 * (n - 1)];
@@ -95,4 +101,17 @@ fn a_balls_strike_rate_comb_reaches_its_higher_harmonics() {
     }
     eprintln!("of 200 spectra, BSF's combs show in {bsf_combs}, the best with the strike-rate comb in {best}");
     assert!(best >= 80 && 2 * bsf_combs <= best, "of 200: BSF's combs {bsf_combs}, with the strike-rate comb {best}");
+}
+
+/// A train just beyond the window (17 % above the expected 20 Hz, the
+/// window ±15 %) is not the family searched for, though the comb's best
+/// candidate on the window's edge reaches its lines; inside (13 %) it is.
+#[test]
+fn a_train_beyond_the_window_is_not_the_family() {
+    for seed in 0..20 {
+        let outside = family_at(Fault::Outer, 300 + seed, 1.17 * F0, &[400.0; 5], 1e-3);
+        assert!(!outside.present(), "seed {seed}: located at {:.3} Hz, score {:.1}", outside.fundamental_hz, outside.score);
+        let inside = family_at(Fault::Outer, 300 + seed, 1.13 * F0, &[400.0; 5], 1e-3);
+        assert!(inside.present() && (inside.fundamental_hz - 1.13 * F0).abs() < DF, "seed {seed}: {:.3} Hz", inside.fundamental_hz);
+    }
 }
