@@ -81,19 +81,13 @@ impl std::fmt::Display for Diagnosis {
     }
 }
 
-/// Modulation orders a modulated family's pattern holds about each
-/// harmonic (a narrow load zone makes many): the lines assigned to an
-/// accepted family, and those taken out of the spectrum before a second
-/// family is looked for ([`super::notch`]).
-pub(crate) const PATTERN_ORDERS: i32 = 4;
-
 /// Whether line `l` lies on the pattern of `fam`: a multiple of its
-/// fundamental, or (a modulated family) such a multiple ± up to
-/// [`PATTERN_ORDERS`] modulation orders, within a bin or so and the line's
-/// own breadth.
+/// fundamental, or (a modulated family) such a multiple ± up to four
+/// modulation orders (a narrow load zone makes many), within a bin or so
+/// and the line's own breadth.
 fn on_pattern(fam: &Family, l: &Line, df: f64) -> bool {
     let tol = (0.6 + 0.3 * l.width_bins as f64) * df + 5e-4 * l.freq_hz;
-    explains_hz(fam, l.freq_hz, tol, PATTERN_ORDERS)
+    explains_hz(fam, l.freq_hz, tol, 4)
 }
 
 /// Whether frequency `f` lies within `tol` of `fam`'s pattern: a multiple
@@ -213,7 +207,7 @@ pub(crate) fn claim(accepted: &Family, fam: &mut Family, df: f64) {
     // A ball's strike-rate comb, as a sharp line at each of its harmonics would be.
     for j in 0..fam.strikes_taken.len() {
         let f = fam.strike_hz(j);
-        if explains_hz(accepted, f, 0.9 * df + 5e-4 * f, PATTERN_ORDERS) {
+        if explains_hz(accepted, f, 0.9 * df + 5e-4 * f, 4) {
             fam.strikes_taken[j] = true;
         }
     }

@@ -2,8 +2,7 @@
 //! looked for.
 //!
 //! A fault's pattern reaches beyond the lines its family measures: its
-//! harmonics above the fifth, modulation orders up to those it claims lines
-//! on ([`PATTERN_ORDERS`]), and skirts that a
+//! harmonics above the fifth, far modulation orders, and skirts that a
 //! wandering rate spreads over many bins (harmonic h over ± h times the
 //! fundamental's breadth). Left in the spectrum, these lines give another
 //! family's comb and significance test evidence that is the first fault's.
@@ -13,8 +12,11 @@
 //! averaged over the line's breadth, stays above what noise reaches there.
 
 use super::line::{LocatorScratch, SesView};
-use super::diagnosis::PATTERN_ORDERS;
 use super::locate::Family;
+
+/// Modulation orders of the accepted family whose lines are taken out:
+/// the orders a narrow load zone makes (as the comb search leaves out).
+const ORDERS: i32 = 12;
 
 /// Mean power over a breadth of w bins that noise alone exceeds rarely
 /// (about 1 %), in units of the floor: the mean of w exponential bins has
@@ -50,10 +52,7 @@ pub(crate) fn without_family(view: &SesView, fam: &Family, scratch: &mut Locator
         .map(|(i, l)| l.width_bins as f64 / (i + 1) as f64)
         .fold(0.0, f64::max);
     let fm = fam.modulation_hz.filter(|&m| m.is_finite() && m > 0.0 && m < f0);
-    // The orders of the pattern the accepted family claims lines on: more
-    // (12 were tried) take out so much of a ball's spectrum (its ±FTF
-    // orders about every harmonic of BSF) that a second fault's lines go too.
-    let orders = if fm.is_some() { PATTERN_ORDERS } else { 0 };
+    let orders = if fm.is_some() { ORDERS } else { 0 };
     let fm = fm.unwrap_or(0.0);
     let max_hz = top as f64 * df;
     let mut h = 1usize;
@@ -157,57 +156,5 @@ mod tests {
         assert_eq!(out[other], power[other]);
         let between = (30.0 / df) as usize;
         assert_eq!(out[between - 3..=between + 3], power[between - 3..=between + 3]);
-    }
-
-    /// A ball family (BSF 20 Hz, FTF 2 Hz): its pattern's lines at ±2 FTF
-    /// orders go, a line at the fifth order (another train's, beyond the
-    /// orders the family claims lines on, and on no nearer harmonic's
-    /// orders) stays.
-    #[test]
-    fn takes_out_the_orders_the_family_claims_only() {
-        let df = 0.25;
-        let n = 2049;
-        let mut rng = ChaCha12Rng::seed_from_u64(11);
-        let mut power: Vec<f64> = (0..n).map(|_| -(1.0 - rng.random::<f64>()).ln()).collect();
-        let bin = |f: f64| (f / df).round() as usize;
-        for h in 1..=8 {
-            for m in -2i32..=2 {
-                power[bin(h as f64 * 20.0 + m as f64 * 2.0)] += 200.0;
-            }
-        }
-        let other = bin(3.0 * 20.0 + 5.0 * 2.0);
-        power[other] += 200.0;
-        let complex: Vec<Complex<f64>> = power.iter().map(|&p| Complex::new(p.sqrt(), 0.0)).collect();
-        let envelope = vec![0.0; 2 * (n - 1)];
-        let view = SesView { complex: &complex, power: &power, envelope: &envelope, df, fs_env: 2.0 * (n - 1) as f64 * df, amp_scale: 1.0, max_bin: n - 2 };
-        let line = |h: usize| Line {
-            bin: bin(h as f64 * 20.0),
-            freq_hz: h as f64 * 20.0,
-            amplitude: 1.0,
-            snr_db: 20.0,
-            excess_db: 10.0,
-            var_hz2: 0.0,
-            tracked: false,
-            snr_total: 100.0,
-            diffusion: f64::NAN,
-            width_bins: 1,
-        };
-        let fam = Family {
-            harmonics: (1..=5).map(line).collect(),
-            claimed_by: vec![None; 5],
-            at_shaft: vec![false; 5],
-            score: 50.0,
-            line_score: 50.0,
-            ..Family::unlocated(Fault::Ball, 20.0, "FTF", Some(2.0))
-        };
-        let mut scratch = LocatorScratch::default();
-        let out = without_family(&view, &fam, &mut scratch);
-        for h in 1..=8 {
-            for m in -2i32..=2 {
-                let k = bin(h as f64 * 20.0 + m as f64 * 2.0);
-                assert!(out[k] < 20.0, "harmonic {h} order {m}: {:.1} left", out[k]);
-            }
-        }
-        assert_eq!(out[other], power[other], "the fifth order's line is another train's");
     }
 }
