@@ -94,9 +94,10 @@ fn benchmark_full() {
         for o in out.iter().filter(|o| !o.right).take(limit.parse().unwrap_or(200)) {
             let f: Vec<&str> = o.case.factors.iter().map(|f| f.1.as_str()).collect();
             eprintln!(
-                "MISS {} {} -> {:?} scores {:.1?} band {:.0?} {:?} {:?}",
+                "MISS {} {} own SNR {:.1?} -> {:?} scores {:.1?} band {:.0?} {:?} {:?}",
                 o.case.index,
                 f.join("|"),
+                o.truth.iter().map(|t| t.snr_db).collect::<Vec<_>>(),
                 o.detected,
                 o.scores,
                 o.band_hz,
@@ -141,7 +142,8 @@ fn calibrate() {
 }
 
 /// Development aid: `BENCH_SHOW=i,j,… cargo test --release --test envelope_benchmark -- --ignored show --nocapture`
-/// (`BENCH_CALIBRATION=1`: records of the healthy calibration set).
+/// (`BENCH_CALIBRATION=1`: records of the healthy calibration set;
+/// `BENCH_FOREIGN=1`: with the gear on another shaft).
 #[test]
 #[ignore]
 fn show() {
@@ -149,7 +151,8 @@ fn show() {
     let Ok(list) = std::env::var("BENCH_SHOW") else { return };
     for i in list.split(',').map(|v| v.trim().parse::<usize>().unwrap()) {
         let healthy = std::env::var("BENCH_CALIBRATION").is_ok();
-        let case = bench::draw(if healthy { bench::CALIBRATION_SET } else { bench::EVALUATION_SET }, i, healthy);
+        let foreign = std::env::var("BENCH_FOREIGN").is_ok();
+        let case = bench::draw_with(if healthy { bench::CALIBRATION_SET } else { bench::EVALUATION_SET }, i, healthy, foreign);
         let rec = case.spec.generate();
         let f = bench::faults(&rec);
         eprintln!("== record {i}: {:?}\n   truth {:?}\n   faults {:?}\n   spec {:?}", case.factors, rec.truth, f, case.spec);

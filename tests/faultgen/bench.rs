@@ -357,6 +357,30 @@ pub fn table(outcomes: &[Outcome], min_snr: f64) -> (String, Summary) {
         }
         out += "\n";
     }
+    // Each true defect found or not, by its own SNR (its train's power over
+    // the noise's): in a two-fault record each has less than the record's.
+    let bucket = |snr: f64| match snr {
+        s if s < -12.0 => "< -12 dB",
+        s if s < -6.0 => "-12..-6 dB",
+        s if s < 0.0 => "-6..0 dB",
+        s if s < 6.0 => "0..6 dB",
+        _ => ">= 6 dB",
+    };
+    for (label, faults) in [("one fault", 1usize), ("two faults", 2)] {
+        let mut levels: BTreeMap<&str, (usize, usize)> = BTreeMap::new();
+        for o in outcomes.iter().filter(|o| o.truth.len() == faults) {
+            for t in &o.truth {
+                let e = levels.entry(bucket(t.snr_db)).or_default();
+                e.0 += 1;
+                e.1 += o.detected.contains(&fault_of(t.defect)) as usize;
+            }
+        }
+        out += &format!("  defects found by their own SNR, {label}:");
+        for (level, (t, f)) in &levels {
+            out += &format!(" | {level}: {:.1} % (n {t})", 100.0 * *f as f64 / (*t).max(1) as f64);
+        }
+        out += "\n";
+    }
     // Frequency errors, of the located defects that are also detected.
     let mut periodic_hz = Vec::new();
     let mut jittered_rel = Vec::new();

@@ -146,6 +146,8 @@ pub struct Truth {
     /// (impacts − 1) / (last − first impact time).
     pub realised_hz: f64,
     pub impacts: usize,
+    /// This defect's own SNR: its train's mean power over the noise's (dB).
+    pub snr_db: f64,
 }
 
 #[derive(Clone, Debug)]
@@ -276,6 +278,7 @@ impl Spec {
             };
             let rate = base * (1.0 + slip);
             let times = impact_times(&mut rng, rate, self.timing, duration);
+            let before = fault.clone();
             let phase0: f64 = rng.random_range(-PI..PI);
             let outer_at: f64 = rng.random_range(-0.5..0.5); // outer defect within the load zone
             let inner_strike = rng.random_range(0.3..0.8);
@@ -309,7 +312,8 @@ impl Spec {
                 amp_count += 1;
             }
             let realised = if times.len() > 1 { (times.len() - 1) as f64 / (times[times.len() - 1] - times[0]) } else { rate };
-            truth.push(Truth { defect: d, rate_hz: rate, realised_hz: realised, impacts: times.len() });
+            let own_power = fault.iter().zip(&before).map(|(a, b)| (a - b) * (a - b)).sum::<f64>() / n as f64;
+            truth.push(Truth { defect: d, rate_hz: rate, realised_hz: realised, impacts: times.len(), snr_db: own_power });
         }
         let fault_power = fault.iter().map(|v| v * v).sum::<f64>() / n as f64;
         // Healthy records: the power an outer-race fault of unit impacts would have.
@@ -369,6 +373,9 @@ impl Spec {
             }
         }
         let noise_power = reference_power / 10f64.powf(self.snr_db / 10.0);
+        for t in truth.iter_mut() {
+            t.snr_db = 10.0 * (t.snr_db / noise_power).log10();
+        }
         let white_sd = (noise_power * (1.0 - self.coloured_share)).sqrt();
         // One-pole low-pass of unit-variance input: variance 1/(1 − a²).
         let a = self.colour_pole;
