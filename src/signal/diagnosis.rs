@@ -342,6 +342,30 @@ mod tests {
         assert!(!taken.present() && taken.score == 0.0);
     }
 
+    /// An inner race's BPFI line with both its first shaft sidebands is
+    /// present though its second harmonic is too weak to show; with one
+    /// sideband short of significance, or taken by another family, it is not.
+    #[test]
+    fn an_inner_race_shows_by_its_shaft_triplet() {
+        let (bpfi, shaft) = (488.2, 62.5);
+        let side = |m: i32, excess: f64| (1u32, m, line(bpfi + m as f64 * shaft, excess), bpfi + m as f64 * shaft);
+        let fam = Family {
+            claimed_by: vec![None; 3],
+            at_shaft: vec![false; 3],
+            harmonics: vec![line(bpfi, 8.0), line(2.0 * bpfi, -2.0), line(3.0 * bpfi, -3.0)],
+            sidebands: vec![side(-1, 5.0), side(1, 6.0)],
+            side_claimed: vec![None; 2],
+            ..Family::unlocated(Fault::Inner, 470.8, "shaft", Some(shaft))
+        };
+        let mut fams = [fam.clone()];
+        score(&mut fams);
+        assert!(fams[0].present() && (fams[0].score - (8.0 + 0.5 * 11.0)).abs() < 1e-9, "score {}", fams[0].score);
+        assert!(!Family { sidebands: vec![side(-1, 5.0), side(1, -1.0)], ..fam.clone() }.present());
+        assert!(!Family { side_claimed: vec![None, Some(Fault::Outer)], ..fam.clone() }.present());
+        // The same lines about a ball's BSF are not a ball's train.
+        assert!(!Family { fault: Fault::Ball, ..fam }.present());
+    }
+
     /// One train seen twice: an outer-race train at 313.6 Hz (expected 330,
     /// −5 %) and a ball alias at BSF = 156.8 Hz (expected 150.3, +4.3 %) whose
     /// odd lines are absent. With kinematic windows the alias without its

@@ -113,12 +113,23 @@ impl Family {
         (0..self.harmonics.len()).filter(|&i| self.owns(i) && self.harmonics[i].significant()).count()
     }
     /// A family is present only with a defining line and a second harmonic
-    /// (for a ball, or its cage line) (one line alone, with sidebands or not, is what two tones a given
-    /// distance apart make, or a tone beside a gear's sideband family, not
-    /// a train of impacts, whose squared envelope has harmonics), or when it
+    /// (for a ball, or its cage line) (one line alone is what two tones a
+    /// given distance apart make, not a train of impacts, whose squared
+    /// envelope has harmonics), an inner race also with its BPFI line and
+    /// both first shaft sidebands ([`Family::shaft_triplet`]), or when it
     /// shows as a comb ([`Family::comb_shows`]).
     pub fn present(&self) -> bool {
-        (self.fundamental_significant() && self.own_harmonics() + (self.fault == Fault::Ball && self.cage_counts()) as usize >= MIN_HARMONICS) || self.comb_shows()
+        let harmonics = self.own_harmonics() + (self.fault == Fault::Ball && self.cage_counts()) as usize;
+        (self.fundamental_significant() && harmonics >= MIN_HARMONICS) || self.shaft_triplet() || self.comb_shows()
+    }
+    /// An inner race's BPFI line with both its first shaft sidebands, each
+    /// significant and its own: three lines the known shaft speed apart, the
+    /// mark of a train the shaft's turn modulates (the defect turns through
+    /// the load zone), whose second harmonic may be too weak to show (a
+    /// second fault beside a stronger one, a narrow band).
+    fn shaft_triplet(&self) -> bool {
+        let side = |m: i32| self.sidebands.iter().zip(&self.side_claimed).any(|((h, order, l, _), claimed)| *h == 1 && *order == m && l.significant() && claimed.is_none());
+        self.fault == Fault::Inner && self.owns(0) && self.harmonics.first().is_some_and(|l| l.significant()) && side(-1) && side(1)
     }
     /// dB by which the comb of its own harmonics, the one that stands out
     /// most left out, exceeds what noise exceeds with probability α over the
