@@ -250,7 +250,7 @@ pub(crate) fn score(families: &mut [Family]) {
             .map(|(_, (_, _, l, _))| l.excess_db.max(0.0))
             .sum();
         // The cage line counts as a sideband does (it is the modulation's own line).
-        let cage = f.cage.filter(|l| f.cage_counts() && l.excess_db > 0.0).map_or(0.0, |l| l.excess_db);
+        let cage = if f.cage_counts() { f.cage.map_or(0.0, |l| l.excess_db) } else { 0.0 };
         f.line_score = carriers + 0.5 * (sides + cage);
         // A comb that shows is a detection at α of its own: it is worth the
         // threshold score and its excess above noise's level.
