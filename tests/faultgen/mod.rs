@@ -268,6 +268,7 @@ impl Spec {
 
         let mut fault = vec![0.0; n];
         let mut truth = Vec::new();
+        let mut own_power = Vec::new();
         let mut mean_amp = 0.0;
         let mut amp_count = 0usize;
         for &(d, slip) in &self.defects {
@@ -312,8 +313,9 @@ impl Spec {
                 amp_count += 1;
             }
             let realised = if times.len() > 1 { (times.len() - 1) as f64 / (times[times.len() - 1] - times[0]) } else { rate };
-            let own_power = fault.iter().zip(&before).map(|(a, b)| (a - b) * (a - b)).sum::<f64>() / n as f64;
-            truth.push(Truth { defect: d, rate_hz: rate, realised_hz: realised, impacts: times.len(), snr_db: own_power });
+            own_power.push(fault.iter().zip(&before).map(|(a, b)| (a - b) * (a - b)).sum::<f64>() / n as f64);
+            // Its SNR once the noise's power is known.
+            truth.push(Truth { defect: d, rate_hz: rate, realised_hz: realised, impacts: times.len(), snr_db: f64::NAN });
         }
         let fault_power = fault.iter().map(|v| v * v).sum::<f64>() / n as f64;
         // Healthy records: the power an outer-race fault of unit impacts would have.
@@ -373,8 +375,8 @@ impl Spec {
             }
         }
         let noise_power = reference_power / 10f64.powf(self.snr_db / 10.0);
-        for t in truth.iter_mut() {
-            t.snr_db = 10.0 * (t.snr_db / noise_power).log10();
+        for (t, p) in truth.iter_mut().zip(&own_power) {
+            t.snr_db = 10.0 * (p / noise_power).log10();
         }
         let white_sd = (noise_power * (1.0 - self.coloured_share)).sqrt();
         // One-pole low-pass of unit-variance input: variance 1/(1 − a²).
