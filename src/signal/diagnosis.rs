@@ -90,6 +90,25 @@ fn on_pattern(fam: &Family, l: &Line, df: f64) -> bool {
     explains_hz(fam, l.freq_hz, tol, 4)
 }
 
+/// Whether `accepted`'s pattern takes harmonic `i` of `other`: any place
+/// of it, except that a ball's ±FTF orders do not take the lines that
+/// define `other` (its fundamental or second harmonic, a ball's 2 × BSF):
+/// only a multiple of BSF does. Four cage orders either side of every BSF
+/// harmonic are dense (a slow cage puts one every few hertz), so almost any
+/// line is one of them; a race's defining line on one is the race's. An
+/// inner race's shaft orders keep taking lines: a shaft-modulated train's
+/// sidebands are often stronger than its carriers.
+fn takes_harmonic(accepted: &Family, other: &Family, i: usize, df: f64) -> bool {
+    let defining = if other.fault == Fault::Ball { i == 1 } else { i <= 1 };
+    let l = &other.harmonics[i];
+    if defining && accepted.fault == Fault::Ball {
+        let tol = (0.6 + 0.3 * l.width_bins as f64) * df + 5e-4 * l.freq_hz;
+        explains_hz(&Family { modulation_hz: None, pattern_modulation_hz: None, ..accepted.clone() }, l.freq_hz, tol, 0)
+    } else {
+        on_pattern(accepted, l, df)
+    }
+}
+
 /// Whether frequency `f` lies within `tol` of `fam`'s pattern: a multiple
 /// of its fundamental or, for a modulated family, such a multiple ± up to
 /// `orders` modulation orders.
@@ -108,7 +127,7 @@ pub(crate) fn explains_hz(fam: &Family, f: f64, tol: f64, orders: i32) -> bool {
 /// pattern explains (dB above significance).
 fn explained_carriers(fam: &Family, other: &Family, df: f64) -> f64 {
     (0..other.harmonics.len())
-        .filter(|&i| other.owns(i) && other.harmonics[i].significant() && on_pattern(fam, &other.harmonics[i], df))
+        .filter(|&i| other.owns(i) && other.harmonics[i].significant() && takes_harmonic(fam, other, i, df))
         .map(|i| other.harmonics[i].excess_db)
         .sum()
 }
@@ -194,7 +213,7 @@ pub(crate) fn resolve(families: &mut [Family], df: f64, model: bool) {
 /// Takes from `fam` every line on `accepted`'s pattern, and scores it again.
 pub(crate) fn claim(accepted: &Family, fam: &mut Family, df: f64) {
     for h in 0..fam.harmonics.len() {
-        if fam.claimed_by[h].is_none() && on_pattern(accepted, &fam.harmonics[h], df) {
+        if fam.claimed_by[h].is_none() && takes_harmonic(accepted, fam, h, df) {
             fam.claimed_by[h] = Some(accepted.fault);
         }
     }
@@ -364,6 +383,37 @@ mod tests {
         assert!(!Family { side_claimed: vec![None, Some(Fault::Outer)], ..fam.clone() }.present());
         // The same lines about a ball's BSF are not a ball's train.
         assert!(!Family { fault: Fault::Ball, ..fam }.present());
+    }
+
+    /// Beside an accepted ball whose ±FTF orders are dense, an inner race
+    /// keeps its BPFI line where it lies on 3 × BSF − FTF (a sideband of the
+    /// ball), but a further harmonic of it there goes to the ball, and so
+    /// does a defining line on a multiple of BSF itself.
+    #[test]
+    fn a_balls_cage_orders_do_not_take_a_races_defining_line() {
+        let (bsf, ftf) = (261.95, 38.88);
+        let ball = Family {
+            claimed_by: vec![None; 4],
+            at_shaft: vec![false; 4],
+            harmonics: (1..=4).map(|h| line(h as f64 * bsf, 10.0)).collect(),
+            fundamental_hz: bsf,
+            ..Family::unlocated(Fault::Ball, bsf, "FTF", Some(ftf))
+        };
+        let bpfi = 3.0 * bsf - ftf + 0.3;
+        let inner = |third: f64| Family {
+            claimed_by: vec![None; 3],
+            at_shaft: vec![false; 3],
+            harmonics: vec![line(bpfi, 8.0), line(2.0 * bpfi, 5.0), line(third, 4.0)],
+            fundamental_hz: bpfi,
+            ..Family::unlocated(Fault::Inner, 747.3, "shaft", Some(92.26))
+        };
+        let mut fam = inner(9.0 * bsf + ftf);
+        claim(&ball, &mut fam, 1.0);
+        assert_eq!(fam.claimed_by, vec![None, None, Some(Fault::Ball)]);
+        assert!(fam.present() && (fam.score - 13.0).abs() < 1e-9, "score {}", fam.score);
+        let mut on_carrier = Family { harmonics: vec![line(3.0 * bsf, 8.0), line(6.0 * bsf, 5.0), line(11.5 * bsf, 4.0)], ..inner(0.0) };
+        claim(&ball, &mut on_carrier, 1.0);
+        assert_eq!(on_carrier.claimed_by, vec![Some(Fault::Ball), Some(Fault::Ball), None]);
     }
 
     /// One train seen twice: an outer-race train at 313.6 Hz (expected 330,
