@@ -103,7 +103,7 @@ fn takes_harmonic(accepted: &Family, other: &Family, i: usize, df: f64) -> bool 
     let l = &other.harmonics[i];
     if defining && accepted.fault == Fault::Ball {
         let tol = (0.6 + 0.3 * l.width_bins as f64) * df + 5e-4 * l.freq_hz;
-        explains_hz(&Family { modulation_hz: None, pattern_modulation_hz: None, ..accepted.clone() }, l.freq_hz, tol, 0)
+        explains_hz(accepted, l.freq_hz, tol, 0)
     } else {
         on_pattern(accepted, l, df)
     }
