@@ -86,8 +86,12 @@ impl std::fmt::Display for Diagnosis {
 /// modulation orders (a narrow load zone makes many), within a bin or so
 /// and the line's own breadth.
 fn on_pattern(fam: &Family, l: &Line, df: f64) -> bool {
-    let tol = (0.6 + 0.3 * l.width_bins as f64) * df + 5e-4 * l.freq_hz;
-    explains_hz(fam, l.freq_hz, tol, 4)
+    explains_hz(fam, l.freq_hz, pattern_tolerance(l, df), 4)
+}
+
+/// How far from a place of a pattern line `l` may lie and still be on it.
+fn pattern_tolerance(l: &Line, df: f64) -> f64 {
+    (0.6 + 0.3 * l.width_bins as f64) * df + 5e-4 * l.freq_hz
 }
 
 /// Whether `accepted`'s pattern takes harmonic `i` of `other`: any place
@@ -99,11 +103,9 @@ fn on_pattern(fam: &Family, l: &Line, df: f64) -> bool {
 /// inner race's shaft orders keep taking lines: a shaft-modulated train's
 /// sidebands are often stronger than its carriers.
 fn takes_harmonic(accepted: &Family, other: &Family, i: usize, df: f64) -> bool {
-    let defining = if other.fault == Fault::Ball { i == 1 } else { i <= 1 };
     let l = &other.harmonics[i];
-    if defining && accepted.fault == Fault::Ball {
-        let tol = (0.6 + 0.3 * l.width_bins as f64) * df + 5e-4 * l.freq_hz;
-        explains_hz(accepted, l.freq_hz, tol, 0)
+    if other.defines(i) && accepted.fault == Fault::Ball {
+        explains_hz(accepted, l.freq_hz, pattern_tolerance(l, df), 0)
     } else {
         on_pattern(accepted, l, df)
     }

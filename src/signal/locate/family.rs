@@ -101,11 +101,16 @@ impl Family {
     /// 2 × BSF itself (BSF and the odd lines come from the difference of
     /// the alternating strikes, and never without it).
     fn fundamental_significant(&self) -> bool {
-        let ok = |h: usize| self.harmonics.get(h).is_some_and(|l| l.significant()) && self.owns(h);
+        (0..self.harmonics.len().min(2)).any(|h| self.defines(h) && self.harmonics[h].significant() && self.owns(h))
+    }
+    /// Whether harmonic index `i` (0: the fundamental) is one of the lines
+    /// that define the family: the fundamental or its second harmonic; for
+    /// balls 2 × BSF only.
+    pub(crate) fn defines(&self, i: usize) -> bool {
         if self.fault == Fault::Ball {
-            ok(1)
+            i == 1
         } else {
-            ok(0) || ok(1)
+            i <= 1
         }
     }
     /// Significant harmonics of its own.
