@@ -19,7 +19,7 @@
 use rustfft::num_complex::Complex;
 
 use super::quantile::{kth_smallest, kth_smallest_near, Sliding};
-use super::rangemax::RangeArgmax;
+use super::rangemax::{argmax, SlidingArgmax};
 
 /// The squared envelope and its spectrum, as the locator reads them.
 pub(crate) struct SesView<'a> {
@@ -80,8 +80,8 @@ pub(crate) struct LocatorScratch {
     thresholds: std::collections::HashMap<(usize, usize), f64>,
     pub(super) sums: Vec<Complex<f64>>,
     pub(super) windows: Vec<Complex<f64>>,
-    /// Window maxima of the current signal's SES power.
-    argmax: RangeArgmax,
+    /// Window maxima along one comb term's candidates.
+    pub(super) sliding_max: SlidingArgmax,
     /// The family searches' comb terms (a buffer reused from search to search).
     pub(super) comb_terms: Vec<f64>,
     /// dB over the floor of the current signal's bins, by bin (NaN: not yet
@@ -98,7 +98,7 @@ impl LocatorScratch {
     pub fn reset(&mut self) {
         self.default_floors.clear();
         self.floors.clear();
-        self.argmax.clear();
+        self.sliding_max.reset();
         self.bin_db.clear();
     }
 }
@@ -340,22 +340,34 @@ impl<'a> SesView<'a> {
         maxima.into_iter().map(|m| m.0).collect()
     }
 
-    /// Strongest bin within ±r of `centre` (small windows: raw power); the
-    /// last of equal maxima. Powers are finite and ≥ 0 (a non-finite signal
-    /// is refused before), so the window-maximum table's `>=` orders them as
-    /// `total_cmp` would.
-    pub(super) fn best_near(&self, centre: f64, r: usize, scratch: &mut LocatorScratch) -> Option<usize> {
-        let c = (centre / self.df).round();
+    /// The bins within ±r of `centre` that a line may be at (`None`: none).
+    fn near(&self, centre: f64, r: usize) -> Option<(usize, usize)> {
+        self.window_at(super::rounding::round(centre / self.df), r)
+    }
+
+    /// The bins within ±r of bin `c` (rounded) that a line may be at.
+    fn window_at(&self, c: f64, r: usize) -> Option<(usize, usize)> {
         if !(c.is_finite() && c >= 0.0) {
             return None;
         }
         let c = c as usize;
         let lo = c.saturating_sub(r).max(2);
         let hi = (c + r).min(self.max_bin.saturating_sub(2)).min(self.power.len().saturating_sub(3));
-        if lo > hi {
-            return None;
-        }
-        Some(scratch.argmax.argmax(self.power, lo, hi))
+        (lo <= hi).then_some((lo, hi))
+    }
+
+    /// Strongest bin within ±r of `centre` (small windows: raw power); the
+    /// last of equal maxima. Powers are finite and ≥ 0 (a non-finite signal
+    /// is refused before), so `>=` orders them as `total_cmp` would.
+    pub(super) fn best_near(&self, centre: f64, r: usize) -> Option<usize> {
+        self.near(centre, r).map(|(lo, hi)| argmax(self.power, lo, hi))
+    }
+
+    /// As [`SesView::best_near`] at bin `c` (`centre / df` rounded), for
+    /// windows that slide forward along a comb term's candidates
+    /// (`scratch.sliding_max` reset at the term's start).
+    pub(super) fn best_near_sliding(&self, c: f64, r: usize, scratch: &mut LocatorScratch) -> Option<usize> {
+        self.window_at(c, r).map(|(lo, hi)| scratch.sliding_max.argmax(self.power, lo, hi))
     }
 }
 

@@ -11,6 +11,9 @@
 
 use super::diagnosis::Fault;
 use super::line::{Line, LocatorScratch, SesView};
+#[cfg(doc)]
+use super::rangemax::SlidingArgmax;
+use super::rounding::{ceil_div, ceil_usize, round_div};
 use super::search::Window;
 
 mod family;
@@ -32,33 +35,52 @@ pub(crate) struct LocatorSettings {
 /// Bins either side of h × a located fundamental where harmonic h is
 /// measured (a bin or so, and 0.2 % for jitter).
 fn line_radius(expected: f64, df: f64) -> usize {
-    2 + (0.002 * expected / df).ceil() as usize
+    2 + ceil_usize(0.002 * expected / df)
 }
 
 /// Bins either side of a comb harmonic's centre searched for its line (±0.2 %).
 fn comb_radius(centre: f64, df: f64) -> usize {
-    1 + (0.002 * centre / df).ceil() as usize
+    1 + ceil_usize(0.002 * centre / df)
 }
 
 impl<'a> SesView<'a> {
-    /// The comb's terms at candidate `f0`, appended to `out`: the dB above
-    /// the floor of the strongest bin near each harmonic 1..=count, then of
-    /// the sidebands f0 ∓ `modulation_hz` of a modulated family (NaN: no bin
-    /// there, or no sideband).
-    fn comb_terms(&self, f0: f64, count: usize, modulation_hz: Option<f64>, scratch: &mut LocatorScratch, out: &mut Vec<f64>) {
-        let mut db_at = |centre: f64| {
-            self.best_near(centre, comb_radius(centre, self.df), scratch)
-                .map_or(f64::NAN, |k| self.db_over_floor(k, scratch))
-        };
-        for h in 1..=count {
-            out.push(db_at(h as f64 * f0));
-        }
-        match modulation_hz.filter(|&fm| fm > 0.0 && f0 > fm) {
-            Some(fm) => {
-                out.push(db_at(f0 - fm));
-                out.push(db_at(f0 + fm));
+    /// The comb's terms of every candidate `lo + i·step`, i = 0..=steps, in
+    /// `out` (`count + 2` per candidate): the dB above the floor of the
+    /// strongest bin near each harmonic 1..=count, then of the sidebands
+    /// f0 ∓ `modulation_hz` of a modulated family (NaN: no bin there, or no
+    /// sideband). Term by term along the candidates, so that each term's
+    /// windows slide ([`SlidingArgmax`]).
+    fn comb_terms(&self, lo: f64, step: f64, steps: usize, count: usize, modulation_hz: Option<f64>, scratch: &mut LocatorScratch, out: &mut Vec<f64>) {
+        let stride = count + 2;
+        out.clear();
+        out.resize((steps + 1) * stride, f64::NAN);
+        let fm = modulation_hz.filter(|&fm| fm > 0.0);
+        // The bin and [`comb_radius`] from products with 1/df, rounded
+        // exactly as the quotients are (see `rounding`).
+        let (df, inv_df) = (self.df, 1.0 / self.df);
+        for t in 0..stride {
+            if t >= count && fm.is_none() {
+                continue;
             }
-            None => out.extend([f64::NAN, f64::NAN]),
+            scratch.sliding_max.reset();
+            for i in 0..=steps {
+                let f0 = lo + i as f64 * step;
+                let centre = match fm {
+                    _ if t < count => (t + 1) as f64 * f0,
+                    Some(fm) if f0 > fm => {
+                        if t == count {
+                            f0 - fm
+                        } else {
+                            f0 + fm
+                        }
+                    }
+                    _ => continue,
+                };
+                let (c, r) = (round_div(centre, df, inv_df), 1 + ceil_div(0.002 * centre, df, inv_df));
+                if let Some(k) = self.best_near_sliding(c, r, scratch) {
+                    out[i * stride + t] = self.db_over_floor(k, scratch);
+                }
+            }
         }
     }
 
@@ -146,8 +168,10 @@ impl<'a> SesView<'a> {
         let breadth = (reference.width_bins as f64 + 0.5) * self.df;
         let mut order_scratch = std::mem::take(&mut scratch.order);
         let resampled = self.order_tracked(reference.freq_hz, breadth, spacing, &mut order_scratch);
-        scratch.order = order_scratch;
-        let r = resampled?;
+        let Some(r) = resampled else {
+            scratch.order = order_scratch;
+            return None;
+        };
         let view = SesView { complex: &r.complex, power: &r.power, envelope: &r.envelope, ..*self };
         scratch.reset();
         // Beside an accepted family, that family's pattern is taken out of
@@ -155,13 +179,15 @@ impl<'a> SesView<'a> {
         let notched = without.map(|first| super::notch::without_family(&view, first, scratch));
         let view = SesView { power: notched.as_deref().unwrap_or(&r.power), ..view };
         scratch.reset();
-        let choice = view.best_near(r.reference_hz, 1, scratch).map(|k| (order, k));
+        let choice = view.best_near(r.reference_hz, 1).map(|k| (order, k));
         let mut fam = view.measure_family(plain.fault, window, modulation, choice, s, scratch);
         scratch.reset();
         if fam.harmonics.len() > ri {
             fam.harmonics[ri] = reference;
         }
         fam.order_tracked = true;
+        order_scratch.recycle(r);
+        scratch.order = order_scratch;
         Some(fam)
     }
 
@@ -190,9 +216,7 @@ impl<'a> SesView<'a> {
             sweep((lo - fm).max(0.0), (top - fm).max(0.0), scratch);
             sweep(lo + fm, top + fm, scratch);
         }
-        for i in 0..=steps {
-            self.comb_terms(lo + i as f64 * step, comb_harmonics, f_mod, scratch, terms);
-        }
+        self.comb_terms(lo, step, steps, comb_harmonics, f_mod, scratch, terms);
         let mut best: Option<(f64, f64)> = None;
         for (i, t) in terms.chunks_exact(stride).enumerate() {
             let f0 = lo + i as f64 * step;
@@ -207,7 +231,7 @@ impl<'a> SesView<'a> {
         let mut defining: Option<(usize, usize, f64)> = None; // (order, bin, P/floor)
         for order in [1usize, 2] {
             let r = 1 + (0.5 * order as f64).ceil() as usize;
-            if let Some(k) = self.best_near(order as f64 * coarse, r, scratch) {
+            if let Some(k) = self.best_near(order as f64 * coarse, r) {
                 let v = self.power[k] / self.floor(k, scratch);
                 if defining.is_none_or(|d| v > d.2) {
                     defining = Some((order, k, v));
@@ -251,7 +275,7 @@ impl<'a> SesView<'a> {
                 break;
             }
             let r = radius(expected);
-            let Some(kh) = self.best_near(expected, r, scratch) else { break };
+            let Some(kh) = self.best_near(expected, r) else { break };
             family.harmonics.push(self.measure(kh, searched(h, r), s.false_alarm, scratch));
         }
         // Reference: the stronger of the first two harmonics (balls and weak
@@ -323,7 +347,7 @@ impl<'a> SesView<'a> {
             if (family.harmonics[i].freq_hz - expected).abs() <= r as f64 * self.df {
                 continue;
             }
-            let Some(kh) = self.best_near(expected, r, scratch) else { continue };
+            let Some(kh) = self.best_near(expected, r) else { continue };
             family.harmonics[i] = self.measure(kh, searched(i + 1, r), s.false_alarm, scratch);
         }
         family.claimed_by = vec![None; family.harmonics.len()];
@@ -358,7 +382,7 @@ impl<'a> SesView<'a> {
                         // A sideband is a peak of its own: a window's highest bin on the
                         // rising skirt of a stronger line beside it (a carrier a few bins
                         // away in a short record) is that line, not a sideband.
-                        if let Some(k) = self.best_near(centre, r, scratch).filter(|&k| self.power[k] >= self.power[k - 1] && self.power[k] >= self.power[k + 1]) {
+                        if let Some(k) = self.best_near(centre, r).filter(|&k| self.power[k] >= self.power[k - 1] && self.power[k] >= self.power[k + 1]) {
                             let line = self.measure(k, 2 * r + 1, s.false_alarm, scratch);
                             family.sidebands.push((h, order, line, h as f64 * family.expected_hz + order as f64 * f_mod));
                         }

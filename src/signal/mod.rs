@@ -8,7 +8,7 @@
 //! [`kurtogram`] (the most impulsive band), [`whiten`] (cepstral pre-whitening),
 //! [`findings`] (fault-frequency location and diagnosis, into the report):
 //! [`line`] (one line's floor, sub-bin frequency and significance),
-//! [`rangemax`] (the strongest bin of a window in O(1)), [`quantile`] (medians
+//! [`rangemax`] (the strongest bin of a window, and of sliding windows), [`quantile`] (medians
 //! and quantiles of many bins),
 //! [`tracker`] (its mean frequency by phase tracking), [`locate`] (each
 //! fault's family of lines), [`diagnosis`] (which families are present),
@@ -33,6 +33,7 @@ pub mod plot;
 pub mod rangemax;
 pub mod report;
 pub mod resample;
+pub(crate) mod rounding;
 pub mod search;
 pub mod select;
 pub mod synchronous;

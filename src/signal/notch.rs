@@ -66,7 +66,7 @@ pub(crate) fn without_family(view: &SesView, fam: &Family, scratch: &mut Locator
                 continue;
             }
             let r = 1 + (5e-4 * c / df).ceil() as usize;
-            let Some(k) = view.best_near(c, r, scratch) else { continue };
+            let Some(k) = view.best_near(c, r) else { continue };
             // A broad line's floor leaves the line out, as its measurement's does.
             let fl = view.floor_excluding(k, half + 2, scratch);
             let at = |j: usize| mean(j.saturating_sub(half).max(1), (j + half).min(top));

@@ -33,10 +33,27 @@ pub(crate) struct Resampled {
     pub reference_hz: f64,
 }
 
-/// Reusable FFT plans of the resampled spectra.
+/// Reusable FFT plans and buffers of the resampled spectra (an envelope
+/// of a long record is megabytes: fresh buffers per call cost page faults).
 #[derive(Default)]
 pub(crate) struct OrderScratch {
     planner: Option<RealFftPlanner<f64>>,
+    sums: Vec<Complex<f64>>,
+    prefix: Vec<Complex<f64>>,
+    centres: Vec<f64>,
+    phase: Vec<f64>,
+    cycles: Vec<f64>,
+    input: Vec<f64>,
+    fft_scratch: Vec<Complex<f64>>,
+    /// A spectrum handed back by [`OrderScratch::recycle`], whose buffers the next one reuses.
+    spare: Option<Resampled>,
+}
+
+impl OrderScratch {
+    /// Gives a resampled spectrum's buffers back for the next call.
+    pub(crate) fn recycle(&mut self, r: Resampled) {
+        self.spare = Some(r);
+    }
 }
 
 impl<'a> SesView<'a> {
@@ -62,19 +79,19 @@ impl<'a> SesView<'a> {
         }
         let t_win = t_follow.max(t_reject).min(duration / 4.0);
         let len = ((t_win / duration * blocks as f64).round() as usize).clamp(1, blocks / 4);
-        let mut sums = Vec::new();
-        sub_block_sums(self.envelope, self.fs_env, fc, blocks, &mut sums);
-        let mut prefix = Vec::with_capacity(blocks + 1);
+        let OrderScratch { planner, sums, prefix, centres, phase, cycles, input, fft_scratch, spare } = scratch;
+        sub_block_sums(self.envelope, self.fs_env, fc, blocks, sums);
+        prefix.clear();
         prefix.push(Complex::new(0.0, 0.0));
-        for s in &sums {
+        for s in sums.iter() {
             prefix.push(prefix[prefix.len() - 1] + s);
         }
         // Windows one sub-block apart: the phase turns little between them
         // and unwraps without ambiguity.
         let start = |b: usize| (b * m / blocks) as f64;
         let count = blocks - len + 1;
-        let mut centres = Vec::with_capacity(count);
-        let mut phase = Vec::with_capacity(count);
+        centres.clear();
+        phase.clear();
         let mut prev: Option<Complex<f64>> = None;
         let mut acc = 0.0;
         for b in 0..count {
@@ -89,7 +106,7 @@ impl<'a> SesView<'a> {
         // The line's phase in cycles at every sample: fc·t plus the tracked
         // deviation, interpolated between window centres and held at the ends.
         let tau = std::f64::consts::TAU;
-        let mut cycles = Vec::with_capacity(m);
+        cycles.clear();
         let mut j = 0;
         for n in 0..m {
             let x = n as f64;
@@ -116,7 +133,9 @@ impl<'a> SesView<'a> {
         // Uniform steps of phase, as many samples as the record: linear
         // interpolation of the envelope at the times those phases are reached.
         let step = (c1 - c0) / (m - 1) as f64;
-        let mut envelope = Vec::with_capacity(m);
+        let Resampled { mut envelope, mut complex, mut power, .. } =
+            spare.take().unwrap_or_else(|| Resampled { envelope: Vec::new(), complex: Vec::new(), power: Vec::new(), reference_hz: 0.0 });
+        envelope.clear();
         let mut n = 0;
         for i in 0..m {
             let u = c0 + i as f64 * step;
@@ -129,11 +148,14 @@ impl<'a> SesView<'a> {
         }
         let mean = envelope.iter().sum::<f64>() / m as f64;
         envelope.iter_mut().for_each(|e| *e -= mean);
-        let plan = scratch.planner.get_or_insert_with(RealFftPlanner::new).plan_fft_forward(m);
-        let mut input = envelope.clone();
-        let mut complex = plan.make_output_vec();
-        plan.process(&mut input, &mut complex).ok()?;
-        let power = complex.iter().map(|c| c.norm_sqr()).collect();
+        let plan = planner.get_or_insert_with(RealFftPlanner::new).plan_fft_forward(m);
+        input.clear();
+        input.extend_from_slice(&envelope);
+        complex.resize(m / 2 + 1, Complex::new(0.0, 0.0));
+        fft_scratch.resize(plan.get_scratch_len(), Complex::new(0.0, 0.0));
+        plan.process_with_scratch(input, &mut complex, fft_scratch).ok()?;
+        power.clear();
+        power.extend(complex.iter().map(|c| c.norm_sqr()));
         Some(Resampled { envelope, complex, power, reference_hz: (c1 - c0) / ((m - 1) as f64 / self.fs_env) })
     }
 }

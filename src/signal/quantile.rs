@@ -116,18 +116,28 @@ fn select_in(parts: &[&[f64]], n: usize, k: usize, lo: i64, hi: i64, scratch: &m
 
 /// The k-th smallest of a window of one slice that moves forward in steps
 /// much shorter than itself (the noise floors of consecutive cells): the
-/// values below a bracket are counted and those inside it kept, and only
-/// the values that enter or leave the window are looked at, until the rank
-/// leaves the bracket and it is set anew.
+/// values below a bracket are counted and those inside it kept in order,
+/// and only the values that enter or leave the window are looked at (those
+/// entering are sorted among themselves and merged in), until the rank
+/// leaves the bracket and it is set anew. The k-th is then read off.
 #[derive(Default)]
 pub(crate) struct Sliding {
     lo: i64,
     hi: i64,
     below: usize,
-    /// (index, value) of the window's values inside the bracket.
-    kept: Vec<(usize, f64)>,
+    /// (key, index) of the window's values inside the bracket, by key.
+    kept: Vec<(i64, usize)>,
+    /// Those entering at this step, then the merge's output.
+    entering: Vec<(i64, usize)>,
+    merged: Vec<(i64, usize)>,
     /// The window: two disjoint half-open index ranges.
     window: Option<[(usize, usize); 2]>,
+}
+
+/// The value of a [`key`].
+#[inline]
+fn from_key(c: i64) -> f64 {
+    f64::from_bits((c ^ ((((c >> 63) as u64) >> 1) as i64)) as u64)
 }
 
 /// `r` less `a` and `b` (half-open ranges), as non-empty ranges.
@@ -168,19 +178,21 @@ impl Sliding {
         assert!(k < n, "rank {k} of {n} values");
         if let Some(old) = self.window {
             let inside = |i: usize| (window[0].0 <= i && i < window[0].1) || (window[1].0 <= i && i < window[1].1);
-            self.kept.retain(|&(i, _)| inside(i));
+            self.kept.retain(|&(_, i)| inside(i));
             for r in old {
                 for (a, b) in minus(r, window[0], window[1]) {
                     self.below -= values[a..b].iter().filter(|&&v| key(v) < self.lo).count();
                 }
             }
+            self.entering.clear();
             for r in window {
                 for (a, b) in minus(r, old[0], old[1]) {
                     self.add(values, a, b);
                 }
             }
+            self.merge();
             self.window = Some(window);
-            if let Some(v) = self.pick(k, scratch) {
+            if let Some(v) = self.pick(k) {
                 return v;
             }
         }
@@ -194,11 +206,13 @@ impl Sliding {
             self.hi = key(centre * (1.0 + d));
             self.below = 0;
             self.kept.clear();
+            self.entering.clear();
             for r in window {
                 self.add(values, r.0, r.1);
             }
+            self.merge();
             self.window = Some(window);
-            if let Some(v) = self.pick(k, scratch) {
+            if let Some(v) = self.pick(k) {
                 return v;
             }
         }
@@ -213,18 +227,43 @@ impl Sliding {
             if c < self.lo {
                 self.below += 1;
             } else if c <= self.hi {
-                self.kept.push((a + i, v));
+                self.entering.push((c, a + i));
             }
         }
     }
 
-    fn pick(&self, k: usize, scratch: &mut Vec<f64>) -> Option<f64> {
+    /// The entering values sorted into the kept ones.
+    fn merge(&mut self) {
+        if self.entering.is_empty() {
+            return;
+        }
+        self.entering.sort_unstable_by_key(|p| p.0);
+        if self.kept.is_empty() {
+            std::mem::swap(&mut self.kept, &mut self.entering);
+            return;
+        }
+        self.merged.clear();
+        let (mut i, mut j) = (0, 0);
+        let (a, b) = (&self.kept, &self.entering);
+        while i < a.len() && j < b.len() {
+            if b[j].0 < a[i].0 {
+                self.merged.push(b[j]);
+                j += 1;
+            } else {
+                self.merged.push(a[i]);
+                i += 1;
+            }
+        }
+        self.merged.extend_from_slice(&a[i..]);
+        self.merged.extend_from_slice(&b[j..]);
+        std::mem::swap(&mut self.kept, &mut self.merged);
+    }
+
+    fn pick(&self, k: usize) -> Option<f64> {
         if k < self.below || k >= self.below + self.kept.len() {
             return None;
         }
-        scratch.clear();
-        scratch.extend(self.kept.iter().map(|p| p.1));
-        Some(*scratch.select_nth_unstable_by(k - self.below, |a, b| a.total_cmp(b)).1)
+        Some(from_key(self.kept[k - self.below].0))
     }
 }
 

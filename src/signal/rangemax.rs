@@ -1,83 +1,73 @@
-//! The strongest bin of a window of the spectrum in O(1): a sparse table of
-//! window maxima over power-of-two lengths, built once per spectrum and only
-//! up to the longest window asked for. The family search asks for the
-//! strongest bin near every harmonic of thousands of candidate fundamentals
-//! half a bin apart, whose windows overlap almost entirely.
+//! The strongest bin of a window of the spectrum: a scan for a window asked
+//! for once, and a sliding window maximum for the family search, which asks
+//! for the strongest bin near one harmonic of thousands of candidate
+//! fundamentals half a bin apart — windows that move forward by a bin or so
+//! and overlap almost entirely, so each bin is pushed and popped once
+//! (a monotone queue of indices whose values decrease from front to back).
 //!
 //! Ties go to the last of equal maxima (as a forward scan with `>=` gives),
-//! so that every caller finds exactly the bin a scan would.
+//! so that every caller finds exactly the bin a scan would. Values must be
+//! comparable by `>=` (no NaN).
 
-/// Windows up to this length are scanned: a table lookup costs as much.
-const SCAN_LEN: usize = 8;
-
-/// Sparse table of argmax over `v[i..i + 2^j]` for j = 1..=levels built.
-#[derive(Default)]
-pub(crate) struct RangeArgmax {
-    /// `levels[j - 1][i]`: the last index of the maximum of `v[i..i + 2^j]`.
-    levels: Vec<Vec<u32>>,
-    /// Levels valid for the current spectrum.
-    built: usize,
+/// The last index of the maximum of `v[lo..=hi]` (`lo <= hi < v.len()`).
+pub(crate) fn argmax(v: &[f64], lo: usize, hi: usize) -> usize {
+    let mut best = lo;
+    for i in lo + 1..=hi {
+        if v[i] >= v[best] {
+            best = i;
+        }
+    }
+    best
 }
 
-impl RangeArgmax {
-    /// Forgets the previous spectrum (the buffers are kept).
-    pub fn clear(&mut self) {
-        self.built = 0;
+/// Window maxima of one slice for windows whose ends mostly move forward.
+#[derive(Default)]
+pub(crate) struct SlidingArgmax {
+    /// Indices of the window whose values strictly decrease from `head` on.
+    queue: Vec<usize>,
+    head: usize,
+    /// The current window's first index and one past its last.
+    lo: usize,
+    end: usize,
+}
+
+impl SlidingArgmax {
+    /// Forgets the window (the next call starts from scratch).
+    pub fn reset(&mut self) {
+        self.queue.clear();
+        self.head = 0;
+        self.lo = 0;
+        self.end = 0;
     }
 
     /// The last index of the maximum of `v[lo..=hi]` (`lo <= hi < v.len()`).
-    /// `v` must be the same slice between [`RangeArgmax::clear`]s; its values
-    /// must be comparable by `>=` (no NaN).
+    /// `v` must be the same slice between [`SlidingArgmax::reset`]s. A window
+    /// that starts before the previous one or ends before its end is
+    /// rebuilt from its own bins.
     pub fn argmax(&mut self, v: &[f64], lo: usize, hi: usize) -> usize {
-        let len = hi - lo + 1;
-        if len <= SCAN_LEN {
-            let mut best = lo;
-            for i in lo + 1..=hi {
-                if v[i] >= v[best] {
-                    best = i;
-                }
-            }
-            return best;
+        if lo < self.lo || hi + 1 < self.end || lo >= self.end {
+            self.queue.clear();
+            self.head = 0;
+            self.end = lo;
         }
-        let level = (usize::BITS - 1 - len.leading_zeros()) as usize;
-        self.build(v, level);
-        let t = &self.levels[level - 1];
-        let (a, b) = (t[lo] as usize, t[hi + 1 - (1 << level)] as usize);
-        // b's window ends at hi: on a tie it holds the last maximum.
-        if v[b] >= v[a] {
-            b
-        } else {
-            a
-        }
-    }
-
-    fn build(&mut self, v: &[f64], level: usize) {
-        assert!(v.len() <= u32::MAX as usize, "spectrum too long for the window-maximum table");
-        while self.built < level {
-            let j = self.built + 1;
-            if self.levels.len() < j {
-                self.levels.push(Vec::new());
+        for j in self.end..=hi {
+            // `<=`: of equal values the later one stays (the last maximum).
+            while self.queue.len() > self.head && v[self.queue[self.queue.len() - 1]] <= v[j] {
+                self.queue.pop();
             }
-            let half = 1usize << (j - 1);
-            let n = (v.len() + 1).saturating_sub(1 << j);
-            let (done, rest) = self.levels.split_at_mut(j - 1);
-            let t = &mut rest[0];
-            t.clear();
-            if j == 1 {
-                t.extend((0..n).map(|i| if v[i + 1] >= v[i] { i as u32 + 1 } else { i as u32 }));
-            } else {
-                let prev = &done[j - 2];
-                t.extend((0..n).map(|i| {
-                    let (a, b) = (prev[i], prev[i + half]);
-                    if v[b as usize] >= v[a as usize] {
-                        b
-                    } else {
-                        a
-                    }
-                }));
-            }
-            self.built = j;
+            self.queue.push(j);
         }
+        self.end = hi + 1;
+        while self.queue[self.head] < lo {
+            self.head += 1;
+        }
+        self.lo = lo;
+        // The consumed front is dropped now and then so the queue stays short.
+        if self.head > 4096 && self.head * 2 > self.queue.len() {
+            self.queue.drain(..self.head);
+            self.head = 0;
+        }
+        self.queue[self.head]
     }
 }
 
@@ -96,28 +86,53 @@ mod tests {
         best
     }
 
-    #[test]
-    fn matches_a_scan_on_every_window() {
+    fn values() -> [Vec<f64>; 2] {
         // Values with many ties (a few levels) and distinct ones.
-        let ties: Vec<f64> = (0..300u64).map(|i| ((i * 7919 + 13) % 5) as f64).collect();
-        let distinct: Vec<f64> = (0..300u64).map(|i| ((i * 2_654_435_761) % 1_000_003) as f64 * 1e-3).collect();
-        for v in [&ties, &distinct] {
-            let mut t = RangeArgmax::default();
-            for lo in 0..v.len() {
-                for hi in lo..v.len().min(lo + 140) {
-                    assert_eq!(t.argmax(v, lo, hi), naive(v, lo, hi), "window {lo}..={hi}");
-                }
-            }
-        }
+        let ties: Vec<f64> = (0..3000u64).map(|i| ((i * 7919 + 13) % 5) as f64).collect();
+        let distinct: Vec<f64> = (0..3000u64).map(|i| ((i * 2_654_435_761) % 1_000_003) as f64 * 1e-3).collect();
+        [ties, distinct]
     }
 
     #[test]
-    fn a_cleared_table_follows_the_new_spectrum() {
-        let a: Vec<f64> = (0..100).map(|i| i as f64).collect();
-        let b: Vec<f64> = (0..100).map(|i| -(i as f64)).collect();
-        let mut t = RangeArgmax::default();
-        assert_eq!(t.argmax(&a, 10, 60), 60);
-        t.clear();
-        assert_eq!(t.argmax(&b, 10, 60), 10);
+    fn the_scan_keeps_the_last_maximum() {
+        let v = [1.0, 3.0, 2.0, 3.0, 0.0];
+        assert_eq!(argmax(&v, 0, 4), 3);
+        assert_eq!(argmax(&v, 0, 2), 1);
+        assert_eq!(argmax(&v, 4, 4), 4);
+    }
+
+    /// Windows as the comb search moves them: the centre forward by half a
+    /// bin or more a step, the radius growing with it (so that the start
+    /// now and then steps back by one), with jumps and restarts.
+    #[test]
+    fn sliding_windows_match_a_scan() {
+        for v in values() {
+            let mut s = SlidingArgmax::default();
+            for (h, jump) in [(1.0f64, false), (2.0, false), (3.0, true), (0.5, true)] {
+                s.reset();
+                let mut x = 40.0f64;
+                let mut step = 0;
+                while x < 2900.0 {
+                    let c = (h * x).round() as usize;
+                    let r = 1 + (0.01 * h * x).ceil() as usize;
+                    let (lo, hi) = (c.saturating_sub(r).max(2), (c + r).min(v.len() - 3));
+                    if lo <= hi {
+                        assert_eq!(s.argmax(&v, lo, hi), naive(&v, lo, hi), "h {h} window {lo}..={hi}");
+                    }
+                    x += 0.5;
+                    step += 1;
+                    if jump && step % 97 == 0 {
+                        x += 60.0;
+                    }
+                }
+            }
+            // Arbitrary windows, forward and back.
+            let mut s = SlidingArgmax::default();
+            for i in 0..2000usize {
+                let lo = (i * 37) % 2800;
+                let hi = lo + (i * 13) % 150;
+                assert_eq!(s.argmax(&v, lo, hi), naive(&v, lo, hi), "window {lo}..={hi}");
+            }
+        }
     }
 }

@@ -35,6 +35,7 @@ use rustfft::{Fft, FftPlanner};
 use super::kurtogram::{fast_len, KurtogramPlan};
 use super::diagnosis::Fault;
 use super::quantile::kth_smallest;
+use super::rounding::round_div;
 use super::search::Window;
 
 /// Mean of dB⁺ = 10·log10(max(1, x)) for the largest of three unit
@@ -207,36 +208,6 @@ fn segment_floor(power: &[f64], floor: &mut Vec<f64>, sort: &mut Vec<f64>) {
             }
         };
     }
-}
-
-/// `x.round()` for x ≥ 0, inline where x + 0.5 is exact (1 ≤ x < 2⁵²):
-/// there ⌊x + 0.5⌋ is the rounding half away from zero.
-#[inline]
-fn round(x: f64) -> f64 {
-    if (1.0..4.0e15).contains(&x) {
-        ((x + 0.5) as u64) as f64
-    } else {
-        x.round()
-    }
-}
-
-/// `round(a / b)` for a, b > 0 from the product with `inv_b` = 1 / b: the
-/// product is within a few units in the last place of the quotient, so
-/// their roundings differ only where the quotient lies that close to a
-/// half-integer, and there (or for a quotient too large for the margin) the
-/// division is done.
-#[inline]
-fn round_div(a: f64, b: f64, inv_b: f64) -> f64 {
-    let t = a * inv_b + 0.5;
-    if t < 1.0e8 {
-        // t > 0: the truncation is the floor.
-        let k = (t as i64) as f64;
-        let frac = t - k;
-        if frac > 1.0e-6 && frac < 1.0 - 1.0e-6 {
-            return k;
-        }
-    }
-    round(a / b)
 }
 
 /// The comb score of one family in one band's SES (see the module docs).

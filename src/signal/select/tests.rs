@@ -3,6 +3,7 @@
 //! double precision, and the shock clipping.
 
 use super::*;
+use crate::signal::rounding::round;
 
 /// The score as the plain scan gives it: the sum of dB of every candidate.
 fn plain_score(power: &[f64], floor: &[f64], df: f64, t: &Target, shaft_hz: Option<f64>) -> f64 {
