@@ -103,6 +103,9 @@ impl LocatorScratch {
     }
 }
 
+/// Grid cells per half-width of a floor's neighbourhood.
+const FLOOR_CELLS: usize = 32;
+
 /// Widths (±n bins) tried for a line's energy.
 const ENERGY_WIDTHS: [usize; 5] = [1, 2, 4, 8, 16];
 
@@ -142,6 +145,12 @@ impl<'a> SesView<'a> {
         ((k / 8).max(24) / 8).max(3)
     }
 
+    /// The floors' grid near bin `k`: cells of 1/`FLOOR_CELLS` of the
+    /// neighbourhood's half-width.
+    fn grid_step(k: usize) -> usize {
+        ((k / 8).max(24) / FLOOR_CELLS).max(1)
+    }
+
     pub(super) fn floor(&self, k: usize, scratch: &mut LocatorScratch) -> f64 {
         self.floor_excluding(k, 0, scratch)
     }
@@ -152,7 +161,7 @@ impl<'a> SesView<'a> {
         // The floor varies slowly: medians are taken on a grid a 64th of
         // the neighbourhood wide and cached for the signal, since the search
         // asks for the floor near the same bins many times.
-        let step = ((k / 8).max(24) / 32).max(1);
+        let step = Self::grid_step(k);
         let centre = (k / step) * step + step / 2;
         let default = excl <= Self::exclusion(centre);
         let excl = Self::exclusion(centre).max(excl);
@@ -225,7 +234,7 @@ impl<'a> SesView<'a> {
         let mut k = k_lo.max(1);
         let mut guess = f64::NAN;
         while k <= k_hi {
-            let step = ((k / 8).max(24) / 32).max(1);
+            let step = Self::grid_step(k);
             let centre = (k / step) * step + step / 2;
             k = (k / step + 1) * step;
             if scratch.default_floors.get(centre).is_some_and(|f| !f.is_nan()) {
