@@ -38,9 +38,11 @@ fn line_radius(expected: f64, df: f64) -> usize {
     2 + ceil_usize(0.002 * expected / df)
 }
 
-/// Bins either side of a comb harmonic's centre searched for its line (±0.2 %).
-fn comb_radius(centre: f64, df: f64) -> usize {
-    1 + ceil_usize(0.002 * centre / df)
+/// Bins either side of a comb harmonic's centre searched for its line
+/// (±0.2 %), from the product with `inv_df` = 1/df, rounded exactly as the
+/// quotient is (see `rounding`).
+fn comb_radius(centre: f64, df: f64, inv_df: f64) -> usize {
+    1 + ceil_div(0.002 * centre, df, inv_df)
 }
 
 impl<'a> SesView<'a> {
@@ -55,8 +57,8 @@ impl<'a> SesView<'a> {
         out.clear();
         out.resize((steps + 1) * stride, f64::NAN);
         let fm = modulation_hz.filter(|&fm| fm > 0.0);
-        // The bin and [`comb_radius`] from products with 1/df, rounded
-        // exactly as the quotients are (see `rounding`).
+        // The bin from the product with 1/df, rounded exactly as the
+        // quotient is (see `rounding`).
         let (df, inv_df) = (self.df, 1.0 / self.df);
         for t in 0..stride {
             if t >= count && fm.is_none() {
@@ -76,7 +78,7 @@ impl<'a> SesView<'a> {
                     }
                     _ => continue,
                 };
-                let (c, r) = (round_div(centre, df, inv_df), 1 + ceil_div(0.002 * centre, df, inv_df));
+                let (c, r) = (round_div(centre, df, inv_df), comb_radius(centre, df, inv_df));
                 if let Some(k) = self.best_near_sliding(c, r, scratch) {
                     out[i * stride + t] = self.db_over_floor(k, scratch);
                 }
@@ -205,9 +207,10 @@ impl<'a> SesView<'a> {
         let stride = comb_harmonics + 2;
         // The floors these combs read, in one sweep along each term's bins.
         let top = lo + steps as f64 * step;
+        let inv_df = 1.0 / self.df;
         let sweep = |a: f64, b: f64, scratch: &mut LocatorScratch| {
             let (ka, kb) = ((a / self.df).floor() as usize, (b / self.df).ceil() as usize);
-            self.prefill_floors(ka.saturating_sub(comb_radius(a, self.df)), kb + comb_radius(b, self.df), scratch);
+            self.prefill_floors(ka.saturating_sub(comb_radius(a, self.df, inv_df)), kb + comb_radius(b, self.df, inv_df), scratch);
         };
         for h in 1..=comb_harmonics {
             sweep(h as f64 * lo, h as f64 * top, scratch);

@@ -75,17 +75,6 @@ impl SlidingArgmax {
 mod tests {
     use super::*;
 
-    /// A forward scan keeping the last of equal maxima.
-    fn naive(v: &[f64], lo: usize, hi: usize) -> usize {
-        let mut best = lo;
-        for i in lo..=hi {
-            if v[i] >= v[best] {
-                best = i;
-            }
-        }
-        best
-    }
-
     fn values() -> [Vec<f64>; 2] {
         // Values with many ties (a few levels) and distinct ones.
         let ties: Vec<f64> = (0..3000u64).map(|i| ((i * 7919 + 13) % 5) as f64).collect();
@@ -117,7 +106,7 @@ mod tests {
                     let r = 1 + (0.01 * h * x).ceil() as usize;
                     let (lo, hi) = (c.saturating_sub(r).max(2), (c + r).min(v.len() - 3));
                     if lo <= hi {
-                        assert_eq!(s.argmax(&v, lo, hi), naive(&v, lo, hi), "h {h} window {lo}..={hi}");
+                        assert_eq!(s.argmax(&v, lo, hi), argmax(&v, lo, hi), "h {h} window {lo}..={hi}");
                     }
                     x += 0.5;
                     step += 1;
@@ -131,7 +120,7 @@ mod tests {
             for i in 0..2000usize {
                 let lo = (i * 37) % 2800;
                 let hi = lo + (i * 13) % 150;
-                assert_eq!(s.argmax(&v, lo, hi), naive(&v, lo, hi), "window {lo}..={hi}");
+                assert_eq!(s.argmax(&v, lo, hi), argmax(&v, lo, hi), "window {lo}..={hi}");
             }
         }
     }
