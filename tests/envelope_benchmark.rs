@@ -40,7 +40,7 @@ const SUBSET_RECORDS: usize = 320;
 const SUBSET_MIN_ACCURACY: f64 = 0.70;
 const MAX_FALSE_ALARM: f64 = 0.02;
 /// What the full benchmark's 4000 records measure, as README quotes it.
-const README_ACCURACY: f64 = 0.7910;
+const README_ACCURACY: f64 = 0.7955;
 const README_FALSE_ALARM: f64 = 0.0104;
 
 #[test]
@@ -74,6 +74,29 @@ fn wandering_rate_found_by_order_tracking() {
     let located = r.located.as_ref().unwrap().bpfo.freq_hz;
     let truth = rec.truth[0].realised_hz;
     assert!((located / truth - 1.0).abs() < 1e-2, "BPFO {located:.4} Hz, realised mean rate {truth:.4} Hz");
+}
+
+/// A second fault whose lines lie between the first's dense modulation
+/// orders is found beside it: evaluation record 3735, a ball (2 × BSF 1254 Hz,
+/// FTF 100 Hz) and an inner race (BPFI 1942 Hz) at +10 dB, strictly periodic.
+/// The ball's notch (±12 cage orders about every BSF harmonic) took the
+/// BPFI line and its second harmonic with the skirts of orders beside them,
+/// and the chain called the ball alone; the notch now keeps another family's
+/// own sharp peaks off the ball's pattern.
+#[test]
+fn a_second_fault_beside_dense_cage_orders() {
+    use ballpass::signal::envelope::{Analyzer, Fault};
+    let case = bench::draw(bench::EVALUATION_SET, 3735, false);
+    assert_eq!((case.factor("class"), case.factor("timing")), ("inner+ball", "periodic"));
+    let rec = case.spec.generate();
+    let r = Analyzer::new(rec.signal.len(), case.spec.fs, config()).unwrap().analyze(&rec.signal, &bench::faults(&rec)).unwrap();
+    let mut detected = r.detected.clone();
+    detected.sort_by_key(|f| *f as u8);
+    assert_eq!(detected, vec![Fault::Inner, Fault::Ball], "{:#?}", r.evidence);
+    let located = r.located.as_ref().unwrap();
+    for (hz, truth) in [(located.bpfi.freq_hz, rec.truth[0].realised_hz), (2.0 * located.bsf.freq_hz, rec.truth[1].realised_hz)] {
+        assert!((hz - truth).abs() < 0.05, "located {hz:.4} Hz, truth {truth:.4} Hz");
+    }
 }
 
 #[test]

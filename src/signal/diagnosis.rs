@@ -85,7 +85,7 @@ impl std::fmt::Display for Diagnosis {
 /// fundamental, or (a modulated family) such a multiple ± up to four
 /// modulation orders (a narrow load zone makes many), within a bin or so
 /// and the line's own breadth.
-fn on_pattern(fam: &Family, l: &Line, df: f64) -> bool {
+pub(crate) fn on_pattern(fam: &Family, l: &Line, df: f64) -> bool {
     explains_hz(fam, l.freq_hz, pattern_tolerance(l, df), 4)
 }
 

@@ -10,6 +10,10 @@ use super::locate::{Family, LocatorSettings};
 use super::report::{FaultScores, Located, LocatedFrequencies, Peak, Report};
 use super::search::{Search, SearchSource, Window};
 
+/// Half-width (bins) of a line sharp enough to be a train's own, not a
+/// wandering train's skirt.
+const SHARP_BINS: usize = 2;
+
 pub(super) fn locate(view: &SesView, f: &FaultFrequencies, search: &Search, s: &LocatorSettings, scratch: &mut LocatorScratch, report: &mut Report) {
     let ftf = view.single(&search.ftf, s, scratch);
     let shaft = view.single(&search.shaft, s, scratch);
@@ -53,7 +57,18 @@ pub(super) fn locate(view: &SesView, f: &FaultFrequencies, search: &Search, s: &
         // lines a fault leaves unexplained, which other combs took for
         // theirs), against that spectrum's own floors: a search of its own,
         // whose comb terms are not the first search's.
-        let notched = super::notch::without_family(view, &first, scratch);
+        // A sharp line that another family located as its own, off the
+        // first's pattern (the claim found it not the first's), is that
+        // family's: the notch keeps its peak. A wide line is not kept: its
+        // breadth may be the first's skirt.
+        let keep: Vec<usize> = families
+            .iter()
+            .filter(|fam| fam.fault != first.fault && fam.score > 0.0)
+            .flat_map(|fam| (0..fam.harmonics.len()).filter(|&i| fam.owns(i)).map(|i| fam.harmonics[i]))
+            .filter(|l| l.significant() && l.width_bins <= SHARP_BINS && !diagnosis::on_pattern(&first, l, view.df))
+            .map(|l| l.bin)
+            .collect();
+        let notched = super::notch::without_family(view, &first, &keep, scratch);
         let rest = SesView { power: &notched, ..*view };
         scratch.reset();
         let mut others: Vec<Family> = targets

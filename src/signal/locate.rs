@@ -178,7 +178,7 @@ impl<'a> SesView<'a> {
         scratch.reset();
         // Beside an accepted family, that family's pattern is taken out of
         // the resampled spectrum too, as out of the record's.
-        let notched = without.map(|first| super::notch::without_family(&view, first, scratch));
+        let notched = without.map(|first| super::notch::without_family(&view, first, &[], scratch));
         let view = SesView { power: notched.as_deref().unwrap_or(&r.power), ..view };
         scratch.reset();
         let choice = view.best_near(r.reference_hz, 1).map(|k| (order, k));

@@ -10,6 +10,10 @@
 //! pattern that holds excess power is replaced by the local noise floor
 //! over the extent of its skirt: from the peak outward while the power,
 //! averaged over the line's breadth, stays above what noise reaches there.
+//! That average also climbs over a neighbouring line, so the peaks another
+//! family located as its own (sharp, and off the accepted pattern) are
+//! given as bins to keep: a second fault's lines beside the first's dense
+//! modulation orders (a ball's ±FTF about every BSF harmonic) stay.
 
 use super::line::{LocatorScratch, SesView};
 use super::locate::Family;
@@ -26,8 +30,9 @@ fn skirt_level(w: usize) -> f64 {
 }
 
 /// `view`'s power with `fam`'s pattern replaced by the noise floor (see
-/// the module docs). `scratch` holds `view`'s floors.
-pub(crate) fn without_family(view: &SesView, fam: &Family, scratch: &mut LocatorScratch) -> Vec<f64> {
+/// the module docs), except at the bins `keep` (another family's own
+/// peaks). `scratch` holds `view`'s floors.
+pub(crate) fn without_family(view: &SesView, fam: &Family, keep: &[usize], scratch: &mut LocatorScratch) -> Vec<f64> {
     let p = view.power;
     let mut out = p.to_vec();
     let top = view.max_bin.min(p.len().saturating_sub(2));
@@ -89,6 +94,9 @@ pub(crate) fn without_family(view: &SesView, fam: &Family, scratch: &mut Locator
         }
         h += 1;
     }
+    for &k in keep.iter().filter(|&&k| k < p.len()) {
+        out[k] = p[k];
+    }
     out
 }
 
@@ -142,7 +150,7 @@ mod tests {
             ..Family::unlocated(Fault::Outer, 20.0, "", None)
         };
         let mut scratch = LocatorScratch::default();
-        let out = without_family(&view, &fam, &mut scratch);
+        let out = without_family(&view, &fam, &[], &mut scratch);
         // Every harmonic's skirt, the ones beyond those measured too, is at
         // the floor (from the eighth on, the skirts fill a quarter of the
         // floor's neighbourhood and raise the floor itself: a limit of the
@@ -156,5 +164,21 @@ mod tests {
         assert_eq!(out[other], power[other]);
         let between = (30.0 / df) as usize;
         assert_eq!(out[between - 3..=between + 3], power[between - 3..=between + 3]);
+
+        // A sharp line 1.5 Hz above the third harmonic joins its skirt and
+        // goes with it, unless its bin is kept.
+        let near = (61.5 / df) as usize;
+        let mut power = power.clone();
+        power[near] += 200.0;
+        let complex: Vec<Complex<f64>> = power.iter().map(|&p| Complex::new(p.sqrt(), 0.0)).collect();
+        let view = SesView { complex: &complex, power: &power, ..view };
+        let mut scratch = LocatorScratch::default();
+        let out = without_family(&view, &fam, &[], &mut scratch);
+        assert!(out[near] < 3.0, "the neighbour is taken with the skirt: {:.1}", out[near]);
+        let mut scratch = LocatorScratch::default();
+        let kept = without_family(&view, &fam, &[near], &mut scratch);
+        assert_eq!(kept[near], power[near]);
+        let k3 = (60.0 / df) as usize;
+        assert!(kept[k3 - 2..=k3 + 2].iter().all(|&v| v < 3.0), "the harmonic itself still goes");
     }
 }
