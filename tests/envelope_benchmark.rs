@@ -62,13 +62,20 @@ fn benchmark_subset() {
 /// the tracking. Its BPFO is the tracked phase's mean rate: 0.5 % above the
 /// realised one, the phase of windows short enough to follow the wander
 /// walking with their noise (the reference line is just significant).
+/// Evaluation record `index`, checked to be of `class` and `timing`,
+/// analysed as the benchmark analyses it.
+fn analyzed(index: usize, class: &str, timing: &str) -> (faultgen::Record, ballpass::signal::envelope::Report) {
+    let case = bench::draw(bench::EVALUATION_SET, index, false);
+    assert_eq!((case.factor("class"), case.factor("timing")), (class, timing));
+    let rec = case.spec.generate();
+    let r = ballpass::signal::envelope::Analyzer::new(rec.signal.len(), case.spec.fs, config()).unwrap().analyze(&rec.signal, &bench::faults(&rec)).unwrap();
+    (rec, r)
+}
+
 #[test]
 fn wandering_rate_found_by_order_tracking() {
-    use ballpass::signal::envelope::{Analyzer, Fault};
-    let case = bench::draw(bench::EVALUATION_SET, 109, false);
-    assert_eq!((case.factor("class"), case.factor("timing")), ("outer", "wander 2%"));
-    let rec = case.spec.generate();
-    let r = Analyzer::new(rec.signal.len(), case.spec.fs, config()).unwrap().analyze(&rec.signal, &bench::faults(&rec)).unwrap();
+    use ballpass::signal::envelope::Fault;
+    let (rec, r) = analyzed(109, "outer", "wander 2%");
     assert_eq!(r.detected, vec![Fault::Outer], "{:#?}", r.evidence);
     assert!(r.evidence.iter().any(|e| e.starts_with("outer:") && e.contains("order-tracked")), "{:#?}", r.evidence);
     let located = r.located.as_ref().unwrap().bpfo.freq_hz;
@@ -85,11 +92,8 @@ fn wandering_rate_found_by_order_tracking() {
 /// own sharp peaks off the ball's pattern.
 #[test]
 fn a_second_fault_beside_dense_cage_orders() {
-    use ballpass::signal::envelope::{Analyzer, Fault};
-    let case = bench::draw(bench::EVALUATION_SET, 3735, false);
-    assert_eq!((case.factor("class"), case.factor("timing")), ("inner+ball", "periodic"));
-    let rec = case.spec.generate();
-    let r = Analyzer::new(rec.signal.len(), case.spec.fs, config()).unwrap().analyze(&rec.signal, &bench::faults(&rec)).unwrap();
+    use ballpass::signal::envelope::Fault;
+    let (rec, r) = analyzed(3735, "inner+ball", "periodic");
     let mut detected = r.detected.clone();
     detected.sort_by_key(|f| *f as u8);
     assert_eq!(detected, vec![Fault::Inner, Fault::Ball], "{:#?}", r.evidence);
