@@ -40,8 +40,8 @@ const SUBSET_RECORDS: usize = 320;
 const SUBSET_MIN_ACCURACY: f64 = 0.70;
 const MAX_FALSE_ALARM: f64 = 0.02;
 /// What the full benchmark's 4000 records measure, as README quotes it.
-const README_ACCURACY: f64 = 0.7955;
-const README_FALSE_ALARM: f64 = 0.0104;
+const README_ACCURACY: f64 = 0.8060;
+const README_FALSE_ALARM: f64 = 0.0124;
 
 #[test]
 fn benchmark_subset() {
@@ -101,6 +101,22 @@ fn a_second_fault_beside_dense_cage_orders() {
     for (hz, truth) in [(located.bpfi.freq_hz, rec.truth[0].realised_hz), (2.0 * located.bsf.freq_hz, rec.truth[1].realised_hz)] {
         assert!((hz - truth).abs() < 0.05, "located {hz:.4} Hz, truth {truth:.4} Hz");
     }
+}
+
+/// Where the best-ranked band shows no fault, the runner-up band is looked
+/// at: evaluation record 570, an inner race (BPFI 175 Hz, 2 % jitter) ringing
+/// a 9.4 kHz mode of Q 5 at +10 dB, with random shocks. The ranking chose a
+/// 530 Hz wide band near 5 kHz, too narrow for BPFI's lines, and the chain
+/// said `none`. The runner-up band finds it, located within 0.1 %.
+#[test]
+fn the_runner_up_band_when_the_chosen_one_shows_no_fault() {
+    use ballpass::signal::envelope::Fault;
+    let (rec, r) = analyzed(570, "inner", "iid 2%");
+    assert_eq!(r.detected, vec![Fault::Inner], "{:#?}", r.evidence);
+    assert!(r.evidence.iter().any(|e| e.contains("runner-up")), "{:#?}", r.evidence);
+    let located = r.located.as_ref().unwrap().bpfi.freq_hz;
+    let truth = rec.truth[0].realised_hz;
+    assert!((located / truth - 1.0).abs() < 1e-3, "BPFI {located:.4} Hz, realised mean rate {truth:.4} Hz");
 }
 
 #[test]

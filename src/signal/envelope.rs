@@ -420,6 +420,7 @@ impl Analyzer {
             let (name, top) = target.as_ref().map(|t| t.1.highest()).unwrap_or(("the band", 0.0));
             EnvelopeError::NoBandWideEnough { name, needed_hz: min_band, nyquist_hz: self.fs / 2.0, min_hz: top }
         };
+        let mut runner_up = None;
         let (plan_index, (b0, b1), level, band_source) = match (self.fixed_bins, &self.kurtogram) {
             (Some(bins), _) => (0, bins, None, "fixed"),
             (None, Some(k)) => {
@@ -427,7 +428,8 @@ impl Analyzer {
                 match &targets {
                     Some(t) => {
                         let shaft = target.as_ref().filter(|t| t.1.source == SearchSource::Kinematic).map(|t| t.0.shaft_hz);
-                        let pick = select::select(k, &ws.spectrum, df, min_band, t, impacts, shaft, &self.planners, &mut ws.select).ok_or_else(|| no_band(min_band))?;
+                        let (pick, next) = select::select(k, &ws.spectrum, df, min_band, t, impacts, shaft, &self.planners, &mut ws.select).ok_or_else(|| no_band(min_band))?;
+                        runner_up = next;
                         (pick.level_index, pick.bins, Some(pick.level), "targeted")
                     }
                     None => {
@@ -438,6 +440,42 @@ impl Analyzer {
             }
             (None, None) => unreachable!("a band mode is always planned"),
         };
+        let target = target.as_ref().map(|(f, s)| (*f, s));
+        let first = self.demodulated(ws, x.len(), plan_index, (b0, b1), level, band_source, impacts, target, want_ses)?;
+        // The band ranking's score is a cheaper statistic than the
+        // findings': where its best band shows no fault, the runner-up's
+        // may (another resonance, one a tone or a gear does not occupy).
+        if first.0.detected.is_empty() {
+            if let Some(p) = runner_up {
+                let (mut report, ses) = self.demodulated(ws, x.len(), p.level_index, p.bins, Some(p.level), "targeted", impacts, target, want_ses)?;
+                if !report.detected.is_empty() {
+                    report.evidence.push(format!(
+                        "band: the best-ranked band [{:.0}, {:.0}] Hz showed no fault; this is the runner-up",
+                        first.0.band_hz[0], first.0.band_hz[1]
+                    ));
+                    return Ok((report, ses));
+                }
+            }
+        }
+        Ok(first)
+    }
+
+    /// Demodulates band `(b0, b1)` of the signal's spectrum in `ws` and
+    /// writes the findings of its squared envelope spectrum.
+    #[allow(clippy::too_many_arguments)]
+    fn demodulated(
+        &self,
+        ws: &mut Workspace,
+        len: usize,
+        plan_index: usize,
+        (b0, b1): (usize, usize),
+        level: Option<f64>,
+        band_source: &'static str,
+        impacts: f64,
+        target: Option<(&FaultFrequencies, &Search)>,
+        want_ses: bool,
+    ) -> Result<(Report, Option<EnvelopeSpectrum>), EnvelopeError> {
+        let df = self.fs / len as f64;
         let plan = &self.plans[plan_index];
         let m = plan.m;
         let nb = b1 - b0;
@@ -506,10 +544,10 @@ impl Analyzer {
             detected: Vec::new(),
             evidence: Vec::new(),
             located: None,
-            search: target.as_ref().map(|t| t.1),
+            search: target.map(|t| *t.1),
             clipped_fraction: clipped as f64 / m as f64,
         };
-        match &target {
+        match target {
             Some((f, search)) => findings::locate(&view, f, search, &settings, &mut ws.locator, &mut report),
             None => {
                 for l in view.strongest(self.cfg.strongest_lines, &settings, &mut ws.locator) {

@@ -423,14 +423,14 @@ pub(crate) fn select(
     shaft_hz: Option<f64>,
     planners: &Mutex<Planners>,
     sc: &mut SelectScratch,
-) -> Option<Pick> {
+) -> Option<(Pick, Option<Pick>)> {
     let (bands, _) = candidate_bands(tree, df, min_band_hz, targets);
     let pick = |i: usize| {
         let (li, level, bins, _) = bands[i];
         Pick { level_index: li, level, bins }
     };
     if bands.len() <= 1 {
-        return (!bands.is_empty()).then(|| pick(0));
+        return (!bands.is_empty()).then(|| (pick(0), None));
     }
     let mut ranks = std::mem::take(&mut sc.ranks);
     ranks.clear();
@@ -440,9 +440,23 @@ pub(crate) fn select(
     }
     let top = ranks.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     let close: Vec<usize> = (0..bands.len()).filter(|&i| top == f64::NEG_INFINITY || ranks[i] >= top - RANK_MARGIN_DB).collect();
-    sc.ranks = ranks;
+    // The band to look at when the chosen one shows no fault: the
+    // best-ranked of those overlapping it by less than half.
+    let runner_up = |chosen: usize, ranks: &[f64]| {
+        let (c0, c1) = bands[chosen].2;
+        (0..bands.len())
+            .filter(|&i| {
+                let (b0, b1) = bands[i].2;
+                let overlap = b1.min(c1).saturating_sub(b0.max(c0));
+                2 * overlap < (b1 - b0).min(c1 - c0)
+            })
+            .max_by(|&a, &b| ranks[a].total_cmp(&ranks[b]).then(b.cmp(&a)))
+            .map(pick)
+    };
     if close.len() == 1 {
-        return Some(pick(close[0]));
+        let r = runner_up(close[0], &ranks);
+        sc.ranks = ranks;
+        return Some((pick(close[0]), r));
     }
     // Ties go to the wider band (earlier level).
     let mut best: Option<(f64, usize)> = None;
@@ -454,7 +468,9 @@ pub(crate) fn select(
             best = Some((score, i));
         }
     }
-    best.map(|b| pick(b.1))
+    let out = best.map(|b| (pick(b.1), runner_up(b.1, &ranks)));
+    sc.ranks = ranks;
+    out
 }
 
 /// [`select`] with every band scored in double precision (the reference

@@ -167,9 +167,13 @@ fn single_precision_ranking_chooses_the_exact_band() {
                 rescored += 1;
             }
         }
-        let got = select(&tree, &spectrum, df, min_band, &targets, impacts, shaft_hz, &planners, &mut sc).unwrap();
+        let (got, runner_up) = select(&tree, &spectrum, df, min_band, &targets, impacts, shaft_hz, &planners, &mut sc).unwrap();
         let exact = exact.unwrap();
         assert_eq!((got.level_index, got.bins), (exact.level_index, exact.bins), "trial {trial}: scores {scores:.3?}");
+        // The runner-up is another place in the spectrum, not the choice again.
+        let r = runner_up.expect("a tree of many bands has a runner-up").bins;
+        let overlap = r.1.min(got.bins.1).saturating_sub(r.0.max(got.bins.0));
+        assert!(2 * overlap < (r.1 - r.0).min(got.bins.1 - got.bins.0), "trial {trial}: runner-up {r:?} within the choice {:?}", got.bins);
     }
     // The single-precision scores are far inside the margin.
     assert!(worst < 0.01, "single-precision scores off by {worst} dB");
