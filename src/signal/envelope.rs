@@ -18,7 +18,9 @@
 //!    squared envelope spectrum (SES): real FFT of |z|² − mean;
 //! 6. fault-frequency location in the search windows ([`super::search`]:
 //!    kinematic, or the dynamic model's), harmonics, sidebands, scores,
-//!    every family present, diagnosis ([`super::findings`]).
+//!    every family present, diagnosis ([`super::findings`]);
+//! 7. with a band chosen for the fault families that shows none, steps 4–6
+//!    again on the runner-up band, kept if it shows a fault.
 //!
 //! [`Analyzer`] holds the plans for one (length, fs, config) and a pool of
 //! per-thread work buffers; it is `Sync`, so one analyzer serves a rayon
@@ -445,10 +447,12 @@ impl Analyzer {
         // The band ranking's score is a cheaper statistic than the
         // findings': where its best band shows no fault, the runner-up's
         // may (another resonance, one a tone or a gear does not occupy).
+        // A runner-up that cannot be demodulated (a band the record holds
+        // no energy in) leaves the chosen band's findings as they are.
         if first.0.detected.is_empty() {
             if let Some(p) = runner_up {
-                let (mut report, ses) = self.demodulated(ws, x.len(), p.level_index, p.bins, Some(p.level), "targeted", impacts, target, want_ses)?;
-                if !report.detected.is_empty() {
+                let second = self.demodulated(ws, x.len(), p.level_index, p.bins, Some(p.level), "targeted", impacts, target, want_ses);
+                if let Some((mut report, ses)) = second.ok().filter(|(r, _)| !r.detected.is_empty()) {
                     report.evidence.push(format!(
                         "band: the best-ranked band [{:.0}, {:.0}] Hz showed no fault; this is the runner-up",
                         first.0.band_hz[0], first.0.band_hz[1]
