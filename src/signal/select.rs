@@ -443,13 +443,8 @@ pub(crate) fn select(
     // The band to look at when the chosen one shows no fault: the
     // best-ranked of those overlapping it by less than half.
     let runner_up = |chosen: usize, ranks: &[f64]| {
-        let (c0, c1) = bands[chosen].2;
         (0..bands.len())
-            .filter(|&i| {
-                let (b0, b1) = bands[i].2;
-                let overlap = b1.min(c1).saturating_sub(b0.max(c0));
-                2 * overlap < (b1 - b0).min(c1 - c0)
-            })
+            .filter(|&i| apart(bands[i].2, bands[chosen].2))
             .max_by(|&a, &b| ranks[a].total_cmp(&ranks[b]).then(b.cmp(&a)))
             .map(pick)
     };
@@ -471,6 +466,12 @@ pub(crate) fn select(
     let out = best.map(|b| (pick(b.1), runner_up(b.1, &ranks)));
     sc.ranks = ranks;
     out
+}
+
+/// Whether bins `a` and `b` overlap by less than half the narrower's width.
+fn apart(a: (usize, usize), b: (usize, usize)) -> bool {
+    let overlap = a.1.min(b.1).saturating_sub(a.0.max(b.0));
+    2 * overlap < (a.1 - a.0).min(b.1 - b.0)
 }
 
 /// [`select`] with every band scored in double precision (the reference

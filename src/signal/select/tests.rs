@@ -172,8 +172,7 @@ fn single_precision_ranking_chooses_the_exact_band() {
         assert_eq!((got.level_index, got.bins), (exact.level_index, exact.bins), "trial {trial}: scores {scores:.3?}");
         // The runner-up is another place in the spectrum, not the choice again.
         let r = runner_up.expect("a tree of many bands has a runner-up").bins;
-        let overlap = r.1.min(got.bins.1).saturating_sub(r.0.max(got.bins.0));
-        assert!(2 * overlap < (r.1 - r.0).min(got.bins.1 - got.bins.0), "trial {trial}: runner-up {r:?} within the choice {:?}", got.bins);
+        assert!(apart(r, got.bins), "trial {trial}: runner-up {r:?} within the choice {:?}", got.bins);
     }
     // The single-precision scores are far inside the margin.
     assert!(worst < 0.01, "single-precision scores off by {worst} dB");
@@ -195,4 +194,15 @@ fn clipping_spares_noise_and_a_periodic_train_but_not_a_shock() {
     assert_eq!(clip_shocks(&mut e, 100.0, &mut Vec::new()), 1);
     assert_eq!(e[12_345], SHOCK_RATIO * 50.0);
     assert_eq!(e[207], 50.0);
+}
+
+#[test]
+fn bands_apart_overlap_by_less_than_half_the_narrower() {
+    assert!(apart((0, 10), (20, 30)));
+    assert!(apart((0, 10), (6, 16)));
+    assert!(!apart((0, 10), (4, 14)));
+    assert!(!apart((0, 10), (0, 10)));
+    // A narrow band inside a wide one is the same place.
+    assert!(!apart((2, 4), (0, 100)));
+    assert!(!apart((0, 100), (2, 4)));
 }
