@@ -113,16 +113,19 @@ fn takes_harmonic(accepted: &Family, other: &Family, i: usize, df: f64) -> bool 
 
 /// Whether frequency `f` lies within `tol` of `fam`'s pattern: a multiple
 /// of its fundamental or, for a modulated family, such a multiple ± up to
-/// `orders` modulation orders.
+/// `orders` orders of its modulation or of its pattern's own (the rate at
+/// which the spall meets the same ball again, where the model gives it).
 pub(crate) fn explains_hz(fam: &Family, f: f64, tol: f64, orders: i32) -> bool {
     let f0 = fam.fundamental_hz;
-    let modulation = fam.modulation_hz.or(fam.pattern_modulation_hz);
-    let orders = if modulation.is_some() { orders } else { 0 };
-    (-orders..=orders).any(|m| {
-        let g = f - m as f64 * modulation.unwrap_or(0.0);
-        let k = (g / f0).round();
-        k >= 1.0 && (g - k * f0).abs() <= tol
-    })
+    let on = |modulation: f64, orders: i32| {
+        (-orders..=orders).any(|m| {
+            let g = f - m as f64 * modulation;
+            let k = (g / f0).round();
+            k >= 1.0 && (g - k * f0).abs() <= tol
+        })
+    };
+    on(fam.modulation_hz.unwrap_or(0.0), if fam.modulation_hz.is_some() { orders } else { 0 })
+        || fam.pattern_modulation_hz.is_some_and(|m| on(m, orders))
 }
 
 /// The evidence of `other`'s own significant harmonics that `fam`'s
@@ -416,6 +419,42 @@ mod tests {
         let mut on_carrier = Family { harmonics: vec![line(3.0 * bsf, 8.0), line(6.0 * bsf, 5.0), line(11.5 * bsf, 4.0)], ..inner(0.0) };
         claim(&ball, &mut on_carrier, 1.0);
         assert_eq!(on_carrier.claimed_by, vec![Some(Fault::Ball), Some(Fault::Ball), None]);
+    }
+
+    /// An inner race meets the same ball again at shaft − FTF (140.4 Hz
+    /// in the simulated Niu bearing at 15,000 r/min, BPFI = 14 × 140.4 Hz):
+    /// where the model gives that rate, the train's lines at BPFI ±
+    /// (shaft − FTF), which unequal balls put there, are its own and not a
+    /// ball's at BSF ≈ 5 × 140.4 Hz (seen in a simulated inner spall under a
+    /// pure axial load: a ball family scoring 33 from them). Without the rate
+    /// only the shaft orders are the inner race's.
+    #[test]
+    fn an_inner_races_same_ball_orders_are_its_own() {
+        let (shaft, ftf) = (250.0, 109.6);
+        let meet = shaft - ftf;
+        let bpfi = 14.0 * meet;
+        let inner = Family {
+            claimed_by: vec![None; 3],
+            at_shaft: vec![false; 3],
+            harmonics: (1..=3).map(|h| line(h as f64 * bpfi, 30.0)).collect(),
+            fundamental_hz: bpfi,
+            pattern_modulation_hz: Some(meet),
+            ..Family::unlocated(Fault::Inner, bpfi, "shaft", Some(shaft))
+        };
+        let bsf = 5.0 * meet - 7.0;
+        let ball = Family {
+            claimed_by: vec![None; 3],
+            at_shaft: vec![false; 3],
+            harmonics: vec![line(bsf, -3.0), line(2.0 * bsf, 3.0), line(bpfi + meet, 12.0)],
+            fundamental_hz: bsf,
+            ..Family::unlocated(Fault::Ball, bsf, "FTF", Some(ftf))
+        };
+        let mut taken = ball.clone();
+        claim(&inner, &mut taken, 5.0);
+        assert_eq!(taken.claimed_by, vec![None, None, Some(Fault::Inner)]);
+        let mut kept = ball;
+        claim(&Family { pattern_modulation_hz: None, ..inner }, &mut kept, 5.0);
+        assert_eq!(kept.claimed_by, vec![None, None, None]);
     }
 
     /// One train seen twice: an outer-race train at 313.6 Hz (expected 330,

@@ -28,14 +28,17 @@ pub(super) fn locate(view: &SesView, f: &FaultFrequencies, search: &Search, s: &
     let s = &LocatorSettings { model_windows: !kinematic, ..*s };
     // The comb-term buffer leaves the scratch while the searches borrow both.
     let mut terms = std::mem::take(&mut scratch.comb_terms);
-    // With the model's cage line, an outer-race train's ±FTF sidebands are its own.
+    // With the model's cage line, a race train's orders of the rate at which
+    // its spall meets the same ball again are its own: ±FTF about an outer
+    // race's lines, ±(shaft − FTF) about an inner race's (unequal balls).
     let outer_pattern = search.ftf_predicted.map(|p| p.hz);
+    let inner_pattern = search.ftf_predicted.map(|p| f.shaft_hz - p.hz).filter(|&m| m > 0.0);
     let cage = ftf.filter(|l| l.significant());
     let with_pattern = |mut fam: Family| {
         match fam.fault {
             Fault::Outer => fam.pattern_modulation_hz = outer_pattern,
             Fault::Ball => fam.cage = cage,
-            Fault::Inner => {}
+            Fault::Inner => fam.pattern_modulation_hz = inner_pattern,
         }
         fam
     };
@@ -85,8 +88,12 @@ pub(super) fn locate(view: &SesView, f: &FaultFrequencies, search: &Search, s: &
         // Tracked on the whole record's envelope, the first's pattern then
         // taken out of the resampled spectrum.
         retrack(view, &targets, &mut others, Some(&first), shaft_hz, s, scratch);
+        // Lines mirrored about the first's harmonics are its sidebands,
+        // measured in the record's own SES (its floors afresh).
+        scratch.reset();
         for fam in others.iter_mut() {
             diagnosis::claim(&first, fam, view.df);
+            super::mirror::claim_mirrored(view, &first, fam, s, scratch);
         }
         diagnosis::resolve(&mut others, view.df, !kinematic);
         for fam in families.iter_mut().filter(|fam| fam.fault != first.fault) {

@@ -26,6 +26,7 @@ pub mod input;
 pub mod kurtogram;
 pub mod line;
 pub mod locate;
+pub(crate) mod mirror;
 pub mod notch;
 pub mod order;
 pub mod quantile;

@@ -26,9 +26,11 @@ pub(crate) struct Family {
     pub modulation_label: &'static str,
     /// The modulation's frequency (shaft for the inner race, FTF for balls).
     pub modulation_hz: Option<f64>,
-    /// An unmodulated family's lines that are still its own when lines are
-    /// assigned: an outer-race train's ±FTF sidebands (unequal ball spacing
-    /// modulates it at the cage speed), where the model predicts the cage line.
+    /// A race's lines that are still its own when lines are assigned and
+    /// notched out, where the model predicts the cage line: the orders of
+    /// the rate at which the spall meets the same ball again (balls that
+    /// differ in spacing or load modulate the train at it) — FTF for an
+    /// outer race, shaft − FTF for an inner one.
     pub pattern_modulation_hz: Option<f64>,
     pub score: f64,
     /// The part of `score` its lines give, each significant on its own.
