@@ -90,7 +90,7 @@ pub(crate) fn on_pattern(fam: &Family, l: &Line, df: f64) -> bool {
 }
 
 /// How far from a place of a pattern line `l` may lie and still be on it.
-fn pattern_tolerance(l: &Line, df: f64) -> f64 {
+pub(crate) fn pattern_tolerance(l: &Line, df: f64) -> f64 {
     (0.6 + 0.3 * l.width_bins as f64) * df + 5e-4 * l.freq_hz
 }
 

@@ -1,5 +1,5 @@
-//! Lines that mirror each other about an accepted family's harmonic are
-//! that family's modulation sidebands.
+//! Lines that mirror each other about an accepted outer race's harmonic
+//! are its modulation sidebands.
 //!
 //! A train whose impacts are amplitude-modulated puts line pairs
 //! h·f₀ ± m about its harmonics, at whatever rates modulate it: the shaft
@@ -11,8 +11,13 @@
 //! mirror image about the accepted family's nearest harmonic is a
 //! significant line too is the accepted family's. A second fault's own
 //! line has no such image, unless another line lies there by chance.
+//!
+//! Applied beside an accepted outer race only: an inner race's shaft
+//! orders and a ball's cage orders are in their patterns already, and
+//! beside them the rule took second faults' lines (docs/envelope.md,
+//! Simulated cases).
 
-use super::diagnosis::{explains_hz, Fault};
+use super::diagnosis::{explains_hz, pattern_tolerance, Fault};
 use super::line::{Line, LocatorScratch, SesView};
 use super::locate::{Family, LocatorSettings};
 
@@ -25,7 +30,7 @@ pub(crate) fn mirrored(view: &SesView, first: &Family, other: &Family, l: &Line,
     if first.fault != Fault::Outer || !(f0.is_finite() && f0 > 0.0) {
         return false;
     }
-    let tol = (0.6 + 0.3 * l.width_bins as f64) * view.df + 5e-4 * l.freq_hz;
+    let tol = pattern_tolerance(l, view.df);
     let h = (l.freq_hz / f0).round();
     let d = l.freq_hz - h * f0;
     if h < 1.0 || d.abs() <= tol || explains_hz(first, l.freq_hz, tol, 0) {
