@@ -33,7 +33,7 @@ pub(crate) fn mirrored(view: &SesView, first: &Family, other: &Family, l: &Line,
     let tol = pattern_tolerance(l, view.df);
     let h = (l.freq_hz / f0).round();
     let d = l.freq_hz - h * f0;
-    if h < 1.0 || d.abs() <= tol || explains_hz(first, l.freq_hz, tol, 0) {
+    if h < 1.0 || d.abs() <= tol {
         return false;
     }
     // An image on the other family's own pattern makes the pair its own.
@@ -59,7 +59,6 @@ pub(crate) fn claim_mirrored(view: &SesView, first: &Family, fam: &mut Family, s
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::signal::locate::LocatorSettings;
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha12Rng;
     use rustfft::num_complex::Complex;
