@@ -189,14 +189,17 @@ fn inner_race_shows_shaft_sidebands_and_ball_ftf_sidebands() {
 #[test]
 fn whitening_keeps_the_diagnosis_with_a_gear_inside_the_band() {
     // A gear tone 20 dB above a slipping (1 %) outer-race train, inside the
-    // demodulation band: its cross-terms with the impulses swamp the SES.
-    // Pre-whitening flattens the tone; the slipping train's spectrum is
-    // continuous (cyclostationary), so it survives.
+    // demodulation band: its cross-terms with the impulses would swamp the
+    // SES. The plain analysis takes it out as an isolated tone (no pair of
+    // neighbours at a fault's spacing; without that step it called this
+    // record something else). Pre-whitening flattens the tone as well; the
+    // slipping train's spectrum is continuous (cyclostationary), so it survives.
     let f = skf();
     let s = SynthConfig::outer(SKF_FS, SECONDS, 0.97 * f.bpfo_hz).resonance(4_000.0, 0.1).jitter(0.01).snr_db(-5.0).gear(3_900.0, 20.0).seed(3).generate();
     let band = Band::Fixed { lo_hz: 2_500.0, hi_hz: 6_000.0 };
     let plain = Analyzer::new(s.signal.len(), SKF_FS, EnvelopeConfig { band, ..Default::default() }).unwrap().analyze(&s.signal, &f).unwrap();
-    assert_ne!(plain.diagnosis, Diagnosis::Outer, "the gear should defeat the plain analysis of this band");
+    assert_eq!(plain.diagnosis, Diagnosis::Outer, "{:?}", plain.evidence);
+    assert!(plain.evidence.iter().any(|e| e.starts_with("isolated tones removed") && e.contains("3900.0")), "{:?}", plain.evidence);
     let cfg = EnvelopeConfig { band, whiten: true, ..Default::default() };
     let r = Analyzer::new(s.signal.len(), SKF_FS, cfg).unwrap().analyze(&s.signal, &f).unwrap();
     assert!(r.whitened);

@@ -40,8 +40,8 @@ const SUBSET_RECORDS: usize = 320;
 const SUBSET_MIN_ACCURACY: f64 = 0.70;
 const MAX_FALSE_ALARM: f64 = 0.02;
 /// What the full benchmark's 4000 records measure, as README quotes it.
-const README_ACCURACY: f64 = 0.8055;
-const README_FALSE_ALARM: f64 = 0.0124;
+const README_ACCURACY: f64 = 0.8175;
+const README_FALSE_ALARM: f64 = 0.0052;
 
 #[test]
 fn benchmark_subset() {
@@ -186,7 +186,8 @@ fn calibrate() {
 
 /// Development aid: `BENCH_SHOW=i,j,… cargo test --release --test envelope_benchmark -- --ignored show --nocapture`
 /// (`BENCH_CALIBRATION=1`: records of the healthy calibration set;
-/// `BENCH_FOREIGN=1`: with the gear on another shaft).
+/// `BENCH_FOREIGN=1`: with the gear on another shaft; `BENCH_DUMP=DIR`: each
+/// record written as `DIR/rec<i>.npy`, to look at with numpy).
 #[test]
 #[ignore]
 fn show() {
@@ -198,6 +199,10 @@ fn show() {
         let case = bench::draw_with(if healthy { bench::CALIBRATION_SET } else { bench::EVALUATION_SET }, i, healthy, foreign);
         let rec = case.spec.generate();
         let f = bench::faults(&rec);
+        if let Ok(dir) = std::env::var("BENCH_DUMP") {
+            std::fs::create_dir_all(&dir).unwrap();
+            ballpass::io::npy::write_f64_2d(&std::path::Path::new(&dir).join(format!("rec{i}.npy")), 1, &rec.signal).unwrap();
+        }
         eprintln!("== record {i}: {:?}\n   truth {:?}\n   faults {:?}\n   spec {:?}", case.factors, rec.truth, f, case.spec);
         let cfg = match bench::oracle_band(&case, &f) {
             Some(band) => ballpass::signal::config::EnvelopeConfig { band, ..config() },

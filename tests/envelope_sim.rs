@@ -205,7 +205,7 @@ fn simulated_defects_are_diagnosed_and_located_within_0_1_percent() {
 }
 
 #[test]
-#[ignore = "a validation (about 10 min on 2 shared cores): 154 of 181 right today (docs/envelope.md, Simulated cases)"]
+#[ignore = "a validation (about 7–10 min on 2 shared cores): 155 of 181 right today (docs/envelope.md, Simulated cases)"]
 fn simulated_defects_over_the_whole_grid() {
     let mut sims = Vec::new();
     for race in ["outer", "inner", "ball"] {
@@ -215,7 +215,7 @@ fn simulated_defects_over_the_whole_grid() {
     }
     sims.extend(default_ensemble());
     sims.extend(studies(true));
-    run_all(sims, 27);
+    run_all(sims, 26);
 }
 
 /// The paper's two experiment rigs: the MFS rotor's bearing at 9.8–39.7 Hz

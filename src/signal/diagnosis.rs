@@ -82,11 +82,29 @@ impl std::fmt::Display for Diagnosis {
 }
 
 /// Whether line `l` lies on the pattern of `fam`: a multiple of its
-/// fundamental, or (a modulated family) such a multiple ± up to four
-/// modulation orders (a narrow load zone makes many), within a bin or so
-/// and the line's own breadth.
+/// fundamental, or (a modulated family) such a multiple ± the modulation
+/// orders it shows ([`shown_orders`]), within a bin or so and the line's
+/// own breadth.
 pub(crate) fn on_pattern(fam: &Family, l: &Line, df: f64) -> bool {
-    explains_hz(fam, l.freq_hz, pattern_tolerance(l, df), 4)
+    explains_hz_orders(fam, l.freq_hz, pattern_tolerance(l, df), shown_orders(fam), 4)
+}
+
+/// The modulation orders of `fam`'s pattern that hold its lines: up to
+/// four where it shows a significant sideband of its own at the farthest
+/// order measured (a narrow load zone makes many beyond it), else the
+/// farthest order it shows. A family whose measured orders are noise
+/// predicts no line at its far orders: a line there is another's.
+pub(crate) fn shown_orders(fam: &Family) -> i32 {
+    let measured = fam.sidebands.iter().map(|s| s.1.abs()).max().unwrap_or(0);
+    let shown = fam
+        .sidebands
+        .iter()
+        .zip(&fam.side_claimed)
+        .filter(|((h, _, l, _), c)| c.is_none() && fam.owns(*h as usize - 1) && l.significant())
+        .map(|((_, m, _, _), _)| m.abs())
+        .max()
+        .unwrap_or(0);
+    if shown >= measured && shown > 0 { 4 } else { shown }
 }
 
 /// How far from a place of a pattern line `l` may lie and still be on it.
@@ -116,6 +134,12 @@ fn takes_harmonic(accepted: &Family, other: &Family, i: usize, df: f64) -> bool 
 /// `orders` orders of its modulation or of its pattern's own (the rate at
 /// which the spall meets the same ball again, where the model gives it).
 pub(crate) fn explains_hz(fam: &Family, f: f64, tol: f64, orders: i32) -> bool {
+    explains_hz_orders(fam, f, tol, orders, orders)
+}
+
+/// As [`explains_hz`], with `orders` of the measured modulation and
+/// `pattern_orders` of the pattern's own rate (the model's, not measured).
+fn explains_hz_orders(fam: &Family, f: f64, tol: f64, orders: i32, pattern_orders: i32) -> bool {
     let f0 = fam.fundamental_hz;
     let on = |modulation: f64, orders: i32| {
         (-orders..=orders).any(|m| {
@@ -125,7 +149,7 @@ pub(crate) fn explains_hz(fam: &Family, f: f64, tol: f64, orders: i32) -> bool {
         })
     };
     on(fam.modulation_hz.unwrap_or(0.0), if fam.modulation_hz.is_some() { orders } else { 0 })
-        || fam.pattern_modulation_hz.is_some_and(|m| on(m, orders))
+        || fam.pattern_modulation_hz.is_some_and(|m| on(m, pattern_orders))
 }
 
 /// The evidence of `other`'s own significant harmonics that `fam`'s
@@ -390,16 +414,18 @@ mod tests {
         assert!(!Family { fault: Fault::Ball, ..fam }.present());
     }
 
-    /// Beside an accepted ball whose ±FTF orders are dense, an inner race
-    /// keeps its BPFI line where it lies on 3 × BSF − FTF (a sideband of the
-    /// ball), but a further harmonic of it there goes to the ball, and so
-    /// does a defining line on a multiple of BSF itself.
+    /// Beside an accepted ball whose ±FTF orders are dense (it shows them),
+    /// an inner race keeps its BPFI line where it lies on 3 × BSF − FTF (a
+    /// sideband of the ball), but a further harmonic of it there goes to the
+    /// ball, and so does a defining line on a multiple of BSF itself.
     #[test]
     fn a_balls_cage_orders_do_not_take_a_races_defining_line() {
         let (bsf, ftf) = (261.95, 38.88);
         let ball = Family {
             claimed_by: vec![None; 4],
             at_shaft: vec![false; 4],
+            sidebands: vec![(1, -1, line(bsf - ftf, 6.0), bsf - ftf), (1, 1, line(bsf + ftf, 6.0), bsf + ftf)],
+            side_claimed: vec![None; 2],
             harmonics: (1..=4).map(|h| line(h as f64 * bsf, 10.0)).collect(),
             fundamental_hz: bsf,
             ..Family::unlocated(Fault::Ball, bsf, "FTF", Some(ftf))
@@ -485,5 +511,47 @@ mod tests {
         };
         assert_eq!(detected(&ball), vec![Fault::Outer]);
         assert_eq!(detected(&Family { cage: Some(line(23.6, 5.0)), ..ball }), vec![Fault::Ball]);
+    }
+
+    /// An accepted family takes lines at the modulation orders it shows: an
+    /// inner race whose ±2 shaft orders are noise does not explain a line at
+    /// its third order (a ball's there by chance); once its ±2 orders show,
+    /// a narrow load zone's farther orders are its own too.
+    #[test]
+    fn a_family_takes_lines_at_the_orders_it_shows() {
+        let (shaft, bpfi) = (30.0, 162.0);
+        let sides = |far: f64| {
+            let mut v = Vec::new();
+            for m in [-2i32, -1, 1, 2] {
+                let excess = if m.abs() == 1 { 8.0 } else { far };
+                v.push((1u32, m, line(bpfi + m as f64 * shaft, excess), bpfi + m as f64 * shaft));
+            }
+            v
+        };
+        let inner = |far: f64| Family {
+            claimed_by: vec![None; 2],
+            at_shaft: vec![false; 2],
+            harmonics: vec![line(bpfi, 20.0), line(2.0 * bpfi, 12.0)],
+            side_claimed: vec![None; 4],
+            sidebands: sides(far),
+            fundamental_hz: bpfi,
+            ..Family::unlocated(Fault::Inner, bpfi, "shaft", Some(shaft))
+        };
+        let bsf = (bpfi + 3.0 * shaft) / 3.0;
+        let ball = Family {
+            claimed_by: vec![None; 3],
+            at_shaft: vec![false; 3],
+            harmonics: vec![line(bsf, -3.0), line(2.0 * bsf, 9.0), line(3.0 * bsf, 12.0)],
+            fundamental_hz: bsf,
+            ..Family::unlocated(Fault::Ball, bsf, "FTF", Some(11.0))
+        };
+        assert_eq!(shown_orders(&inner(-5.0)), 1);
+        assert_eq!(shown_orders(&inner(4.0)), 4);
+        let mut kept = ball.clone();
+        claim(&inner(-5.0), &mut kept, 1.0);
+        assert_eq!(kept.claimed_by, vec![None, None, None]);
+        let mut taken = ball;
+        claim(&inner(4.0), &mut taken, 1.0);
+        assert_eq!(taken.claimed_by, vec![None, None, Some(Fault::Inner)]);
     }
 }

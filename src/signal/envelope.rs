@@ -399,17 +399,11 @@ impl Analyzer {
             .process_with_scratch(&mut ws.input, &mut ws.spectrum, &mut ws.forward_scratch)
             .expect("buffers sized by the plan");
         let df = self.fs / self.len as f64;
-        // With only kinematic knowledge, the shaft-synchronous lines (shaft
-        // harmonics, a gear on the shaft) are no fault's and are removed; a
-        // model's prediction is trusted as it is.
-        if let Some((f, s)) = &target {
-            if s.source == SearchSource::Kinematic {
-                super::synchronous::remove_shaft_synchronous(&mut ws.spectrum, self.len, df, f.shaft_hz);
-            }
-        }
-        if self.cfg.whiten {
-            super::whiten::whiten(&mut ws.spectrum);
-        }
+        let tones = super::condition::condition(&mut ws.spectrum, self.len, df, target.as_ref().map(|(f, s)| (*f, s)), self.cfg.whiten, &mut ws.sort);
+        let tones_line = (!tones.is_empty()).then(|| {
+            let hz: Vec<String> = tones.iter().map(|f| format!("{f:.2}")).collect();
+            format!("isolated tones removed before demodulation (no pair of neighbours at a fault's spacing): {} Hz", hz.join(", "))
+        });
 
         let duration = self.len as f64 / self.fs;
         // Impacts the record holds at the slowest rate searched (for the
@@ -457,10 +451,13 @@ impl Analyzer {
                         "band: the best-ranked band [{:.0}, {:.0}] Hz showed no fault; this is the runner-up",
                         first.0.band_hz[0], first.0.band_hz[1]
                     ));
+                    report.evidence.extend(tones_line);
                     return Ok((report, ses));
                 }
             }
         }
+        let mut first = first;
+        first.0.evidence.extend(tones_line);
         Ok(first)
     }
 

@@ -5,7 +5,8 @@
 //! [`config`] (what it is given, and the errors it returns),
 //! [`report`] (what it returns), [`search`] (where it looks for each fault),
 //! [`select`] (the band chosen for the fault lines it shows),
-//! [`kurtogram`] (the most impulsive band), [`whiten`] (cepstral pre-whitening),
+//! [`condition`] (what is taken out of the spectrum first: shaft-synchronous
+//! lines, [`tones`], whitening), [`kurtogram`] (the most impulsive band), [`whiten`] (cepstral pre-whitening),
 //! [`findings`] (fault-frequency location and diagnosis, into the report):
 //! [`line`] (one line's floor, sub-bin frequency and significance),
 //! [`rangemax`] (the strongest bin of a window, and of sliding windows), [`quantile`] (medians
@@ -17,6 +18,7 @@
 //! [`input`] (CSV, .npy, WAV), [`synth`] (test signals with known truth),
 //! [`plot`] (SES plots).
 
+pub(crate) mod condition;
 pub mod config;
 pub mod decimate;
 pub mod diagnosis;
@@ -36,8 +38,10 @@ pub mod report;
 pub mod resample;
 pub(crate) mod rounding;
 pub mod search;
+pub(crate) mod subtract;
 pub mod select;
 pub mod synchronous;
 pub mod synth;
+pub(crate) mod tones;
 pub mod tracker;
 pub mod whiten;

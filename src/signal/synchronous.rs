@@ -10,26 +10,16 @@
 //! subtracting the synchronous part costs the fault only the few of its
 //! lines that happen to fall within a bin of a shaft harmonic.
 //!
-//! Each line is modelled as a complex exponential at exactly m × shaft:
-//! its amplitude is the least-squares fit of the rectangular window's
-//! kernel to the three bins nearest it, and the kernel is subtracted over
-//! ±[`REACH`] bins (its leakage beyond is 30 dB down and falling).
+//! Each line is a real sinusoid at exactly m × shaft, fitted to the three
+//! bins nearest it and subtracted over ±[`REACH`] bins
+//! ([`super::subtract`]; its leakage beyond is 30 dB down and falling).
 
 use rustfft::num_complex::Complex;
 
+use super::subtract;
+
 /// Bins on each side of a line from which its kernel is subtracted.
 pub const REACH: usize = 16;
-
-/// The DFT of e^(i2πpn/N), n < N, at bin k, for p − k = x (the rectangular
-/// window's kernel).
-fn kernel(x: f64, n: f64) -> Complex<f64> {
-    if x.abs() < 1e-12 {
-        return Complex::new(1.0, 0.0);
-    }
-    let pi = std::f64::consts::PI;
-    let mag = (pi * x).sin() / (n * (pi * x / n).sin());
-    Complex::from_polar(mag, pi * x * (n - 1.0) / n)
-}
 
 /// Subtracts the lines at every multiple of `shaft_hz` from the one-sided
 /// spectrum of an `n`-sample real signal with bins `df` apart.
@@ -38,38 +28,10 @@ pub fn remove_shaft_synchronous(spectrum: &mut [Complex<f64>], n: usize, df: f64
     if !(shaft_hz > 2.0 * df) {
         return;
     }
-    let nf = n as f64;
     let mut m = 1.0;
     while m * shaft_hz / df < (bins - 2) as f64 {
-        let p = m * shaft_hz / df;
-        let k0 = p.round() as usize;
-        if k0 >= 2 {
-            // A real line a e^(iωt) + ā e^(−iωt): the negative-frequency
-            // image leaks into the positive bins too (−45 dB at 30 bins, more
-            // than the fit's tolerance for a strong shaft line), so both
-            // kernels are fitted: s_k = x (K₊ + K₋) + y i (K₊ − K₋), a = x + iy.
-            let basis = |k: usize| {
-                let (kp, km) = (kernel(p - k as f64, nf), kernel(-p - k as f64, nf));
-                (kp + km, Complex::new(0.0, 1.0) * (kp - km))
-            };
-            let (mut g, mut r) = ([[0.0f64; 2]; 2], [0.0f64; 2]);
-            for k in k0 - 1..=k0 + 1 {
-                let (u, v) = basis(k);
-                g[0][0] += u.norm_sqr();
-                g[0][1] += (u * v.conj()).re;
-                g[1][1] += v.norm_sqr();
-                r[0] += (spectrum[k] * u.conj()).re;
-                r[1] += (spectrum[k] * v.conj()).re;
-            }
-            let det = g[0][0] * g[1][1] - g[0][1] * g[0][1];
-            if det.abs() > 1e-300 {
-                let x = (r[0] * g[1][1] - r[1] * g[0][1]) / det;
-                let y = (g[0][0] * r[1] - g[0][1] * r[0]) / det;
-                for k in k0.saturating_sub(REACH).max(1)..=(k0 + REACH).min(bins - 1) {
-                    let (u, v) = basis(k);
-                    spectrum[k] -= u * x + v * y;
-                }
-            }
+        if let Some(line) = subtract::fit(spectrum, n, m * shaft_hz / df) {
+            subtract::subtract(spectrum, n, &line, REACH);
         }
         m += 1.0;
     }

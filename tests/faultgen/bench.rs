@@ -380,6 +380,22 @@ pub fn table(outcomes: &[Outcome], min_snr: f64) -> (String, Summary) {
             out += &format!(" | {level}: {:.1} % (n {t})", 100.0 * *f as f64 / (*t).max(1) as f64);
         }
         out += "\n";
+        // The same per kind of defect: beside another fault, which kinds go unseen.
+        for kind in [Defect::Outer, Defect::Inner, Defect::Ball] {
+            let mut levels: BTreeMap<&str, (usize, usize)> = BTreeMap::new();
+            for o in outcomes.iter().filter(|o| o.truth.len() == faults) {
+                for t in o.truth.iter().filter(|t| t.defect == kind) {
+                    let e = levels.entry(bucket(t.snr_db)).or_default();
+                    e.0 += 1;
+                    e.1 += o.detected.contains(&fault_of(t.defect)) as usize;
+                }
+            }
+            out += &format!("    {:5}:", format!("{kind:?}").to_lowercase());
+            for (level, (t, f)) in &levels {
+                out += &format!(" | {level}: {:.1} % (n {t})", 100.0 * *f as f64 / (*t).max(1) as f64);
+            }
+            out += "\n";
+        }
     }
     // Frequency errors, of the located defects that are also detected.
     let mut periodic_hz = Vec::new();
