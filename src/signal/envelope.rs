@@ -437,7 +437,7 @@ impl Analyzer {
             (None, None) => unreachable!("a band mode is always planned"),
         };
         let target = target.as_ref().map(|(f, s)| (*f, s));
-        let first = self.demodulated(ws, x.len(), plan_index, (b0, b1), level, band_source, impacts, target, want_ses)?;
+        let mut first = self.demodulated(ws, x.len(), plan_index, (b0, b1), level, band_source, impacts, target, want_ses)?;
         // The band ranking's score is a cheaper statistic than the
         // findings': where its best band shows no fault, the runner-up's
         // may (another resonance, one a tone or a gear does not occupy).
@@ -456,7 +456,6 @@ impl Analyzer {
                 }
             }
         }
-        let mut first = first;
         first.0.evidence.extend(tones_line);
         Ok(first)
     }

@@ -20,9 +20,8 @@ fn kernel(x: f64, n: f64) -> Complex<f64> {
     Complex::from_polar(mag, pi * x * (n - 1.0) / n)
 }
 
-/// The fitted line at bin position `p` of the one-sided spectrum of an
-/// `n`-sample record: the amplitude's real and imaginary parts and the
-/// power left in the three bins fitted. `None` too near the edges.
+/// A line fitted at bin position `p`: its amplitude's real and imaginary
+/// parts, and the power left in the three bins fitted.
 pub(crate) struct Fit {
     pub p: f64,
     x: f64,
@@ -30,12 +29,17 @@ pub(crate) struct Fit {
     pub residual: f64,
 }
 
+/// The two real basis spectra at bin k: the negative-frequency image leaks
+/// into the positive bins too (−45 dB at 30 bins, more than the fit's
+/// tolerance for a strong line), so s_k = x (K₊ + K₋) + y i (K₊ − K₋), a = x + iy.
 fn basis(p: f64, k: usize, n: f64) -> (Complex<f64>, Complex<f64>) {
     let (kp, km) = (kernel(p - k as f64, n), kernel(-p - k as f64, n));
     (kp + km, Complex::new(0.0, 1.0) * (kp - km))
 }
 
-/// Least-squares fit of the line at `p` (bins) to the three bins nearest it.
+/// Least-squares fit of the line at `p` (bins) of the one-sided spectrum
+/// of an `n`-sample record to the three bins nearest it; `None` too near
+/// the edges.
 pub(crate) fn fit(spectrum: &[Complex<f64>], n: usize, p: f64) -> Option<Fit> {
     let k0 = p.round() as usize;
     if k0 < 2 || k0 + 2 > spectrum.len() {

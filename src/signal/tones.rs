@@ -58,7 +58,9 @@ pub(crate) fn remove_isolated_tones(spectrum: &mut [Complex<f64>], n: usize, df:
         })
         .collect();
     let median = |k: usize| medians[(k / BLOCK).min(blocks - 1)];
-    let mut candidates: Vec<usize> = (2..bins - 2).filter(|&k| power[k] >= TONE_OVER_MEDIAN * median(k) && power[k] >= power[k - 1] && power[k] > power[k + 1]).collect();
+    // A local maximum far above the median.
+    let stands_out = |power: &[f64], k: usize| power[k] >= TONE_OVER_MEDIAN * median(k) && power[k] >= power[k - 1] && power[k] > power[k + 1];
+    let mut candidates: Vec<usize> = (2..bins - 2).filter(|&k| stands_out(&power, k)).collect();
     candidates.sort_by(|&a, &b| power[b].total_cmp(&power[a]));
     let ranges: Vec<(usize, usize)> = spacings
         .iter()
@@ -68,7 +70,7 @@ pub(crate) fn remove_isolated_tones(spectrum: &mut [Complex<f64>], n: usize, df:
         .collect();
     for k in candidates {
         // Earlier subtractions may have taken it (another tone's leakage).
-        if power[k] < TONE_OVER_MEDIAN * median(k) || power[k] < power[k - 1] || power[k] <= power[k + 1] {
+        if !stands_out(&power, k) {
             continue;
         }
         let stands = |j: usize, d: usize| {
@@ -82,7 +84,7 @@ pub(crate) fn remove_isolated_tones(spectrum: &mut [Complex<f64>], n: usize, df:
         }
         let Some(line) = best_fit(spectrum, n, k) else { continue };
         subtract::subtract(spectrum, n, &line, REACH);
-        removed.push(line_hz(&line, df));
+        removed.push(line.p * df);
         let lo = k.saturating_sub(REACH).max(1);
         let hi = (k + REACH).min(bins - 1);
         for j in lo..=hi {
@@ -90,10 +92,6 @@ pub(crate) fn remove_isolated_tones(spectrum: &mut [Complex<f64>], n: usize, df:
         }
     }
     removed
-}
-
-fn line_hz(line: &subtract::Fit, df: f64) -> f64 {
-    line.p * df
 }
 
 /// The line near bin `k` at the fractional position that fits best (least
