@@ -18,7 +18,7 @@
 
 use rustfft::num_complex::Complex;
 
-use super::quantile::{kth_smallest, kth_smallest_near, Sliding};
+use super::floor_median::{kth_estimate, FloorMedian};
 use super::rangemax::{argmax, SlidingArgmax};
 
 /// The squared envelope and its spectrum, as the locator reads them.
@@ -69,7 +69,6 @@ impl Line {
 /// Reusable buffers of the locator.
 #[derive(Default)]
 pub(crate) struct LocatorScratch {
-    median: Vec<f64>,
     /// Noise floors of the current signal at the default exclusion, by grid
     /// bin (NaN: not yet computed) — the search asks for them thousands of
     /// times per family, so a plain index beats hashing.
@@ -87,8 +86,8 @@ pub(crate) struct LocatorScratch {
     /// dB over the floor of the current signal's bins, by bin (NaN: not yet
     /// computed): neighbouring candidates of a comb share their bins.
     bin_db: Vec<f64>,
-    /// The sweep of [`SesView::prefill_floors`].
-    sliding: Sliding,
+    /// The floors' median estimator (and the sweep of [`SesView::prefill_floors`]).
+    median: FloorMedian,
     /// Plans of the order-tracked spectra.
     pub(super) order: super::order::OrderScratch,
 }
@@ -178,15 +177,15 @@ impl<'a> SesView<'a> {
         let m = if left.len() + right.len() < 8 {
             // Too close to the edges for a neighbourhood: use the whole usable spectrum.
             let all = &self.power[1..=hi_lim.max(1)];
-            kth_smallest(&[all], all.len() / 2, &mut scratch.median)
+            kth_estimate([all, &[]], all.len() / 2, f64::NAN, &mut scratch.median)
         } else {
             // A neighbouring cell's median (or this cell's at the default
-            // exclusion) is close to this one.
+            // exclusion) centres the count.
             let near = [centre, centre.saturating_sub(step), centre + step]
                 .iter()
                 .find_map(|&c| scratch.default_floors.get(c).copied().filter(|f| !f.is_nan()))
                 .map_or(f64::NAN, |f| f * std::f64::consts::LN_2);
-            kth_smallest_near(&[left, right], (left.len() + right.len()) / 2, near, &mut scratch.median)
+            kth_estimate([left, right], (left.len() + right.len()) / 2, near, &mut scratch.median)
         };
         let f = (m / std::f64::consts::LN_2).max(f64::MIN_POSITIVE);
         if default {
@@ -230,7 +229,7 @@ impl<'a> SesView<'a> {
     /// (the values are those [`SesView::floor`] gives).
     pub(super) fn prefill_floors(&self, k_lo: usize, k_hi: usize, scratch: &mut LocatorScratch) {
         let k_hi = k_hi.min(self.max_bin.saturating_sub(2)).min(self.power.len().saturating_sub(3));
-        scratch.sliding.reset();
+        scratch.median.reset();
         let mut k = k_lo.max(1);
         let mut guess = f64::NAN;
         while k <= k_hi {
@@ -245,7 +244,7 @@ impl<'a> SesView<'a> {
             if n < 8 {
                 continue;
             }
-            let m = scratch.sliding.kth(self.power, w, n / 2, guess, &mut scratch.median);
+            let m = scratch.median.kth(self.power, w, n / 2, guess);
             guess = m;
             let f = (m / std::f64::consts::LN_2).max(f64::MIN_POSITIVE);
             if scratch.default_floors.len() <= centre {

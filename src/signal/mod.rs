@@ -24,6 +24,7 @@ pub mod decimate;
 pub mod diagnosis;
 pub mod envelope;
 pub mod findings;
+pub(crate) mod floor_median;
 pub mod input;
 pub mod kurtogram;
 pub mod line;
