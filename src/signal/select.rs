@@ -210,6 +210,56 @@ fn segment_floor(power: &[f64], floor: &mut Vec<f64>, sort: &mut Vec<f64>) {
     }
 }
 
+/// The bins a family's comb reads for each candidate fundamental: the same
+/// for every band (each band's SES has the record's resolution fs/N), so
+/// found once per record.
+struct CombBins {
+    harmonics: usize,
+    candidates: usize,
+    /// Bins harmonics can reach: `j0..=j1`.
+    j0: usize,
+    j1: usize,
+    /// Bin of harmonic h (1-based) of candidate i at `(h − 1) · candidates + i`;
+    /// `u32::MAX` where it sits on a shaft harmonic.
+    bins: Vec<u32>,
+}
+
+impl CombBins {
+    /// `None` when the family's window is empty.
+    fn new(df: f64, t: &Target, shaft_hz: Option<f64>) -> Option<Self> {
+        let hs = t.harmonics();
+        let lo = t.window.lo_hz.max(2.0 * df);
+        let hi = t.window.hi_hz;
+        if hi < lo {
+            return None;
+        }
+        let j0 = ((lo / df).floor() as usize).max(1);
+        let j1 = ((hs as f64 * hi) / df).ceil() as usize + 1;
+        // The bin of harmonic h of f0, unless it sits on a shaft harmonic.
+        let inv_df = 1.0 / df;
+        let shaft = shaft_hz.map(|s| (s, 1.0 / s));
+        let bin = |f0: f64, h: usize| -> u32 {
+            let fh = h as f64 * f0;
+            let on_shaft = shaft.is_some_and(|(s, inv_s)| {
+                let k = round_div(fh, s, inv_s);
+                k >= 1.0 && (fh - k * s).abs() <= 0.25 * df + 2e-4 * fh
+            });
+            if on_shaft {
+                u32::MAX
+            } else {
+                (round_div(fh, df, inv_df) as usize).max(1) as u32
+            }
+        };
+        let step = 0.5 * df;
+        let candidates = ((hi - lo) / step).floor() as usize + 1;
+        let mut bins = Vec::with_capacity(hs * candidates);
+        for h in 1..=hs {
+            bins.extend((0..candidates).map(|i| bin(lo + i as f64 * step, h)));
+        }
+        Some(CombBins { harmonics: hs, candidates, j0, j1, bins })
+    }
+}
+
 /// The comb score of one family in one band's SES (see the module docs).
 ///
 /// The best candidate's sum of dB is found from the products of the
@@ -217,20 +267,14 @@ fn segment_floor(power: &[f64], floor: &mut Vec<f64>, sort: &mut Vec<f64>) {
 /// harmonics'): the sums are then taken, in the same order as always, only
 /// for the candidates whose product is within rounding of the largest, so
 /// the score is the one the sums of every candidate give.
-fn family_score(power: &[f64], floor: &[f64], df: f64, t: &Target, shaft_hz: Option<f64>, products: &mut Vec<f64>, ratios: &mut Vec<f64>) -> f64 {
+fn family_score(power: &[f64], floor: &[f64], comb: Option<&CombBins>, products: &mut Vec<f64>, ratios: &mut Vec<f64>) -> f64 {
     let n = power.len();
-    let hs = t.harmonics();
-    let lo = t.window.lo_hz.max(2.0 * df);
-    let hi = t.window.hi_hz;
-    if hi < lo || ((hs as f64 * hi) / df).ceil() as usize + 2 >= n {
-        return f64::NEG_INFINITY;
-    }
+    let Some(c) = comb.filter(|c| c.j1 + 1 < n) else { return f64::NEG_INFINITY };
+    let (hs, j0) = (c.harmonics, c.j0);
     // Power over the floor of the strongest of three bins, at least 1, for
     // every bin a harmonic can reach (in one pass: candidates share bins).
-    let j0 = ((lo / df).floor() as usize).max(1);
-    let j1 = ((hs as f64 * hi) / df).ceil() as usize + 1;
     ratios.clear();
-    ratios.extend((j0..=j1).map(|j| {
+    ratios.extend((j0..=c.j1).map(|j| {
         let best = power[j - 1].max(power[j]).max(power[j + 1]);
         let x = best / floor[j];
         if x > 1.0 {
@@ -239,7 +283,6 @@ fn family_score(power: &[f64], floor: &[f64], df: f64, t: &Target, shaft_hz: Opt
             1.0
         }
     }));
-    let ratio = |j: usize| ratios[j - j0];
     let db = |j: usize| -> f64 {
         let best = power[j - 1].max(power[j]).max(power[j + 1]);
         let x = best / floor[j];
@@ -249,27 +292,14 @@ fn family_score(power: &[f64], floor: &[f64], df: f64, t: &Target, shaft_hz: Opt
             0.0
         }
     };
-    // The bin of harmonic h of f0, unless it sits on a shaft harmonic.
-    let inv_df = 1.0 / df;
-    let shaft = shaft_hz.map(|s| (s, 1.0 / s));
-    let bin = |f0: f64, h: usize| -> Option<usize> {
-        let fh = h as f64 * f0;
-        let on_shaft = shaft.is_some_and(|(s, inv_s)| {
-            let k = round_div(fh, s, inv_s);
-            k >= 1.0 && (fh - k * s).abs() <= 0.25 * df + 2e-4 * fh
-        });
-        (!on_shaft).then(|| (round_div(fh, df, inv_df) as usize).max(1))
-    };
-    let step = 0.5 * df;
-    let steps = ((hi - lo) / step).floor() as usize;
     // Harmonic by harmonic over the candidates (each product formed in the
     // order of its harmonics, as one candidate at a time would).
     products.clear();
-    products.resize(steps + 1, 1.0);
-    for h in 1..=hs {
-        for (i, prod) in products.iter_mut().enumerate() {
-            if let Some(j) = bin(lo + i as f64 * step, h) {
-                *prod *= ratio(j);
+    products.resize(c.candidates, 1.0);
+    for bins in c.bins.chunks_exact(c.candidates) {
+        for (prod, &j) in products.iter_mut().zip(bins) {
+            if j != u32::MAX {
+                *prod *= ratios[j as usize - j0];
             }
         }
     }
@@ -282,11 +312,11 @@ fn family_score(power: &[f64], floor: &[f64], df: f64, t: &Target, shaft_hz: Opt
         if prod < near {
             continue;
         }
-        let f0 = lo + i as f64 * step;
         let mut total = 0.0;
-        for h in 1..=hs {
-            if let Some(j) = bin(f0, h) {
-                total += db(j);
+        for h in 0..hs {
+            let j = c.bins[h * c.candidates + i];
+            if j != u32::MAX {
+                total += db(j as usize);
             }
         }
         best = best.max(total);
@@ -375,9 +405,14 @@ fn usable_bins(len: usize, nb: usize) -> usize {
 }
 
 /// The best family's score in the SES power `sc.power`.
-fn power_score(df: f64, targets: &[Target], shaft_hz: Option<f64>, sc: &mut SelectScratch) -> f64 {
+fn power_score(combs: &[Option<CombBins>], sc: &mut SelectScratch) -> f64 {
     segment_floor(&sc.power, &mut sc.floor, &mut sc.sort);
-    targets.iter().map(|t| family_score(&sc.power, &sc.floor, df, t, shaft_hz, &mut sc.products, &mut sc.ratios)).fold(f64::NEG_INFINITY, f64::max)
+    combs.iter().map(|c| family_score(&sc.power, &sc.floor, c.as_ref(), &mut sc.products, &mut sc.ratios)).fold(f64::NEG_INFINITY, f64::max)
+}
+
+/// Each target's comb bins.
+fn comb_bins(df: f64, targets: &[Target], shaft_hz: Option<f64>) -> Vec<Option<CombBins>> {
+    targets.iter().map(|t| CombBins::new(df, t, shaft_hz)).collect()
 }
 
 /// The bands [`select`] scores: (level index, level, bins, FFT length).
@@ -432,11 +467,12 @@ pub(crate) fn select(
     if bands.len() <= 1 {
         return (!bands.is_empty()).then(|| (pick(0), None));
     }
+    let combs = comb_bins(df, targets, shaft_hz);
     let mut ranks = std::mem::take(&mut sc.ranks);
     ranks.clear();
     for &(_, _, bins, len) in &bands {
         band_power_f32(spectrum, bins, len, impacts_per_record, planners, sc);
-        ranks.push(power_score(df, targets, shaft_hz, sc));
+        ranks.push(power_score(&combs, sc));
     }
     let top = ranks.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     let close: Vec<usize> = (0..bands.len()).filter(|&i| top == f64::NEG_INFINITY || ranks[i] >= top - RANK_MARGIN_DB).collect();
@@ -458,7 +494,7 @@ pub(crate) fn select(
     for i in close {
         let (_, _, bins, len) = bands[i];
         band_power_f64(spectrum, bins, len, impacts_per_record, planners, sc);
-        let score = power_score(df, targets, shaft_hz, sc);
+        let score = power_score(&combs, sc);
         if best.is_none_or(|b| score > b.0) {
             best = Some((score, i));
         }
@@ -490,11 +526,12 @@ fn select_exact(
     sc: &mut SelectScratch,
 ) -> (Option<Pick>, Vec<f64>) {
     let (bands, _) = candidate_bands(tree, df, min_band_hz, targets);
+    let combs = comb_bins(df, targets, shaft_hz);
     let mut best: Option<(f64, Pick)> = None;
     let mut scores = Vec::new();
     for &(li, level, bins, len) in &bands {
         band_power_f64(spectrum, bins, len, impacts_per_record, planners, sc);
-        let score = power_score(df, targets, shaft_hz, sc);
+        let score = power_score(&combs, sc);
         scores.push(score);
         if best.as_ref().is_none_or(|b| score > b.0) {
             best = Some((score, Pick { level_index: li, level, bins }));

@@ -90,7 +90,7 @@ fn band_scores_equal_the_plain_scan() {
         let shaft = (trial % 3 != 0).then(|| rng.random_range(5.0..30.0));
         for fault in [Fault::Outer, Fault::Ball] {
             let t = Target { fault, window: Window::relative(f * rng.random_range(0.9..1.1), 0.15) };
-            let got = family_score(&power, &floor, df, &t, shaft, &mut products, &mut ratios);
+            let got = family_score(&power, &floor, CombBins::new(df, &t, shaft).as_ref(), &mut products, &mut ratios);
             assert_eq!(got.to_bits(), plain_score(&power, &floor, df, &t, shaft).to_bits(), "trial {trial}");
         }
     }
@@ -157,7 +157,7 @@ fn single_precision_ranking_chooses_the_exact_band() {
         let top = scores.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         for (&(_, _, bins, len), &exact_score) in bands.iter().zip(&scores) {
             band_power_f32(&spectrum, bins, len, impacts, &planners, &mut sc);
-            let single = power_score(df, &targets, shaft_hz, &mut sc);
+            let single = power_score(&comb_bins(df, &targets, shaft_hz), &mut sc);
             if exact_score.is_finite() {
                 worst = worst.max((single - exact_score).abs());
             } else {
