@@ -1,19 +1,20 @@
 //! The medians behind the SES noise floors, from a histogram of the
-//! values' logarithms: to within a few hundredths of a per cent, at a cost
+//! values' logarithms: to within 0.2 % of the exact median, at a cost
 //! proportional to the bins a sliding neighbourhood gains and loses.
 //!
 //! A floor is the median of a neighbourhood thousands of bins wide, asked
 //! for on a grid whose cells' neighbourhoods overlap by 97 %. An exact
 //! order statistic must keep the window's values in order; here they are
-//! counted in buckets of 1/512 octave (the exponent and the top nine
-//! mantissa bits of the f64), the bucket holding the wanted rank is found
-//! by walking from the last one, and the value is interpolated in it by
-//! rank. The statistical scatter of such a median (1.44/√n of itself, 2–3 %
-//! for n of a few thousand) is a hundred times the bucket's width, so the
-//! floor is as good an estimate of the noise as the exact median.
+//! counted in buckets of a 512th of an octave's span (the exponent and the
+//! top nine mantissa bits of the f64: 0.1–0.2 % of their values wide), the
+//! bucket holding the wanted rank is found by walking from the last one,
+//! and the value is interpolated in it by rank. The statistical scatter of such a median (1.44/√n of itself, 2–3 %
+//! for n of a few thousand) is ten or twenty times the bucket's width, so
+//! the floor is as good an estimate of the noise as the exact median (the
+//! envelope benchmark's 4001 diagnoses came out identical).
 //!
 //! The counts span ±8 octaves around a centre (the previous cell's median,
-//! or the exact median when that is unknown or the rank walks off them).
+//! or a strided sample's; the exact median when the rank walks off them).
 //! Results depend only on the values and the window, never on the centre:
 //! the same window gives the same floor from a sweep or from scratch.
 
@@ -275,8 +276,8 @@ mod tests {
             assert_eq!(got.to_bits(), scratch.to_bits(), "centre {c}");
             c += 1 + c / 256 + if c % 11 == 0 { 2000 } else { 0 };
         }
-        // A bucket is 2^(1/512) − 1 = 0.135 % wide at most.
-        assert!(worst < 1.4e-3, "worst relative error {worst}");
+        // A bucket is 2⁻⁹ = 0.195 % of its values wide at most (0.113 % seen).
+        assert!(worst < 1.95e-3, "worst relative error {worst}");
         assert!(worst > 0.0, "an estimate, not the order statistic");
     }
 
@@ -290,6 +291,6 @@ mod tests {
         // Values spread over 60 octaves, a guess far off.
         let w: Vec<f64> = (0..5001).map(|i| 2f64.powf(-30.0 + 60.0 * i as f64 / 5000.0)).collect();
         let got = kth_estimate([&w[..2000], &w[2000..]], 2500, 1e200, &mut m);
-        assert!((got / exact(&[&w], 2500) - 1.0).abs() < 1.4e-3, "{got}");
+        assert!((got / exact(&[&w], 2500) - 1.0).abs() < 1.95e-3, "{got}");
     }
 }
