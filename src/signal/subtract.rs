@@ -74,8 +74,61 @@ pub(crate) fn fit(spectrum: &[Complex<f64>], n: usize, p: f64) -> Option<Fit> {
 pub(crate) fn subtract(spectrum: &mut [Complex<f64>], n: usize, line: &Fit, reach: usize) {
     let k0 = line.p.round() as usize;
     let hi = (k0 + reach).min(spectrum.len() - 1);
-    for k in k0.saturating_sub(reach).max(1)..=hi {
-        let (u, v) = basis(line.p, k, n as f64);
+    let lo = k0.saturating_sub(reach).max(1);
+    let (mut plus, mut minus) = (Kernels::new(line.p, lo, n as f64), Kernels::new(-line.p, lo, n as f64));
+    let i = Complex::new(0.0, 1.0);
+    for k in lo..=hi {
+        let (kp, km) = (plus.next(line.p - k as f64), minus.next(-line.p - k as f64));
+        let (u, v) = (kp + km, i * (kp - km));
         spectrum[k] -= u * line.x + v * line.y;
+    }
+}
+
+/// [`kernel`] at x = q − k for k = k₀, k₀ + 1, … without a sine per bin:
+/// with θ = π x / n, sin(π x) e^(iπx(n−1)/n) = sin(π q) e^(iπq) e^(−iθ)
+/// (the signs (−1)^k of both factors cancel), so the kernel is
+/// sin(π q) e^(iπq) e^(−iθ) / (n sin θ), and e^(iθ) turns by e^(−iπ/n) a bin.
+struct Kernels {
+    numerator: Complex<f64>,
+    turn: Complex<f64>,
+    rotor: Complex<f64>,
+    n: f64,
+}
+
+impl Kernels {
+    fn new(q: f64, k0: usize, n: f64) -> Self {
+        let pi = std::f64::consts::PI;
+        let numerator = Complex::from_polar((pi * q).sin(), pi * q);
+        Kernels { numerator, turn: Complex::from_polar(1.0, -pi / n), rotor: Complex::from_polar(1.0, pi * (q - k0 as f64) / n), n }
+    }
+
+    /// The kernel at the next bin, whose x = q − k is given for the centre.
+    fn next(&mut self, x: f64) -> Complex<f64> {
+        let w = self.rotor;
+        self.rotor *= self.turn;
+        if x.abs() < 1e-12 {
+            return Complex::new(1.0, 0.0);
+        }
+        self.numerator * w.conj() / (self.n * w.im)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_kernels_recurrence_equals_the_kernel() {
+        for (q, n) in [(37.3, 4096.0), (-37.3, 4096.0), (1000.0, 8192.0), (0.45, 1024.0), (-2000.71, 65536.0)] {
+            let k0 = (q as f64).abs().round() as usize;
+            let k0 = k0.saturating_sub(256).max(1);
+            let mut r = Kernels::new(q, k0, n);
+            for k in k0..k0 + 513 {
+                let x = q - k as f64;
+                let (want, got) = (kernel(x, n), r.next(x));
+                // The kernel is at most 1; its far bins are ~1/(π·distance).
+                assert!((got - want).norm() <= 1e-12, "q {q} k {k}: {got} vs {want}");
+            }
+        }
     }
 }
