@@ -13,7 +13,7 @@
 //! the floor is as good an estimate of the noise as the exact median (the
 //! envelope benchmark's 4001 diagnoses came out identical).
 //!
-//! The counts span ±8 octaves around a centre (the previous cell's median,
+//! The counts span ±3 octaves around a centre (the previous cell's median,
 //! or a strided sample's; the exact median when the rank walks off them).
 //! Results depend only on the values and the window, never on the centre:
 //! the same window gives the same floor from a sweep or from scratch.
@@ -23,8 +23,9 @@ use super::quantile::kth_smallest;
 /// Buckets per octave, as mantissa bits.
 const MANTISSA_BITS: u32 = 9;
 const SHIFT: u32 = 52 - MANTISSA_BITS;
-/// Octaves counted either side of the centre.
-const OCTAVES: i64 = 8;
+/// Octaves counted either side of the centre (a neighbouring cell's median
+/// or a sample's is well within a factor of 8 of the window's).
+const OCTAVES: i64 = 3;
 const BUCKETS: usize = (2 * OCTAVES as usize) << MANTISSA_BITS;
 
 /// The bucket of a non-negative value: its bits' top (exponent and
@@ -151,17 +152,16 @@ impl FloorMedian {
         *self.exact.select_nth_unstable_by(r, |a, b| a.total_cmp(b)).1
     }
 
-    /// Counts the window anew around `centre`.
+    /// Counts the window anew around `centre`, the walk starting at its bucket.
     fn recount(&mut self, parts: &[&[f64]; 2], centre: f64) {
         self.counts.fill(0);
         self.base = bucket_key(centre.max(0.0)) - (OCTAVES << MANTISSA_BITS);
         self.below = 0;
-        self.at = 0;
+        self.at = (OCTAVES << MANTISSA_BITS) as usize;
         self.under = 0;
         for p in parts {
             self.count(p, true);
         }
-        self.under = self.below;
     }
 
     /// Adds (or removes) `values` to the counts.
