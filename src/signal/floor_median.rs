@@ -120,7 +120,7 @@ impl FloorMedian {
         let parts = [&values[window[0].0..window[0].1], &values[window[1].0..window[1].1]];
         // Moved off the counts, the walk is re-centred on the exact value.
         let guess = if self.window.is_some() { f64::NAN } else { guess };
-        let v = self.from_scratch(parts, k, guess);
+        let v = self.count_anew(parts, k, guess);
         self.window = Some(window);
         v
     }
@@ -129,7 +129,7 @@ impl FloorMedian {
     /// value, else around a strided sample's median (the rank's bucket is
     /// then well inside the counts). Only when the rank falls outside them
     /// is the exact order statistic found, and the count centred on it.
-    fn from_scratch(&mut self, parts: [&[f64]; 2], k: usize, guess: f64) -> f64 {
+    fn count_anew(&mut self, parts: [&[f64]; 2], k: usize, guess: f64) -> f64 {
         let centre = if guess.is_finite() && guess >= 0.0 { guess } else { self.sample_quantile(parts, k) };
         self.recount(&parts, centre);
         if let Some(v) = self.find(k) {
@@ -231,7 +231,7 @@ pub(crate) fn kth_estimate(parts: [&[f64]; 2], k: usize, guess: f64, median: &mu
     let n = parts[0].len() + parts[1].len();
     assert!(k < n, "rank {k} of {n} values");
     median.reset();
-    median.from_scratch(parts, k, guess)
+    median.count_anew(parts, k, guess)
 }
 
 #[cfg(test)]
@@ -256,7 +256,7 @@ mod tests {
     }
 
     #[test]
-    fn a_sweep_is_within_a_fraction_of_a_bucket_and_equals_the_count_from_scratch() {
+    fn a_sweep_is_within_a_fraction_of_a_bucket_and_equals_the_count_count_anew() {
         let v = spectrum(40_000, 5);
         let mut sweep = FloorMedian::default();
         let mut fresh = FloorMedian::default();

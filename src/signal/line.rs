@@ -8,7 +8,8 @@
 //! window; the phase tracker ([`super::tracker`]) refines it further.
 //!
 //! **Significance.** The noise floor is the median of the neighbouring bins
-//! over ln 2 (the mean of an exponential periodogram bin, robust to lines).
+//! over ln 2 (the mean of an exponential periodogram bin, robust to lines;
+//! the median estimated to within 0.2 % by `floor_median`).
 //! A line's energy is the SES power summed over ±n bins around its peak,
 //! over the floor; with n the best of 1, 2, 4, 8, 16 (a slipping train's
 //! harmonics broaden as h²). Noise alone sums to a Gamma(2n+1) variable, so

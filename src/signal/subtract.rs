@@ -119,8 +119,8 @@ mod tests {
 
     #[test]
     fn the_kernels_recurrence_equals_the_kernel() {
-        for (q, n) in [(37.3, 4096.0), (-37.3, 4096.0), (1000.0, 8192.0), (0.45, 1024.0), (-2000.71, 65536.0)] {
-            let k0 = (q as f64).abs().round() as usize;
+        for (q, n) in [(37.3f64, 4096.0), (-37.3, 4096.0), (1000.0, 8192.0), (0.45, 1024.0), (-2000.71, 65536.0)] {
+            let k0 = q.abs().round() as usize;
             let k0 = k0.saturating_sub(256).max(1);
             let mut r = Kernels::new(q, k0, n);
             for k in k0..k0 + 513 {
