@@ -118,7 +118,7 @@ impl FloorMedian {
             }
         }
         let parts = [&values[window[0].0..window[0].1], &values[window[1].0..window[1].1]];
-        // Moved off the counts, the walk is re-centred on the exact value.
+        // Walked off the counts: they are centred anew on a sample of the window.
         let guess = if self.window.is_some() { f64::NAN } else { guess };
         let v = self.count_anew(parts, k, guess);
         self.window = Some(window);
@@ -126,9 +126,10 @@ impl FloorMedian {
     }
 
     /// The estimate for `parts` counted anew, around `guess` if it is a
-    /// value, else around a strided sample's median (the rank's bucket is
-    /// then well inside the counts). Only when the rank falls outside them
-    /// is the exact order statistic found, and the count centred on it.
+    /// value, else around the value at the rank's place in a strided sample
+    /// (the rank's bucket is then well inside the counts). Only when the
+    /// rank falls outside them is the exact order statistic found, and the
+    /// count centred on it.
     fn count_anew(&mut self, parts: [&[f64]; 2], k: usize, guess: f64) -> f64 {
         let centre = if guess.is_finite() && guess >= 0.0 { guess } else { self.sample_quantile(parts, k) };
         self.recount(&parts, centre);
