@@ -257,7 +257,7 @@ mod tests {
     }
 
     #[test]
-    fn a_sweep_is_within_a_fraction_of_a_bucket_and_equals_the_count_count_anew() {
+    fn a_sweep_is_within_a_fraction_of_a_bucket_and_equals_a_fresh_count() {
         let v = spectrum(40_000, 5);
         let mut sweep = FloorMedian::default();
         let mut fresh = FloorMedian::default();
