@@ -78,7 +78,7 @@ pub(crate) fn subtract(spectrum: &mut [Complex<f64>], n: usize, line: &Fit, reac
     let (mut plus, mut minus) = (Kernels::new(line.p, lo, n as f64), Kernels::new(-line.p, lo, n as f64));
     let i = Complex::new(0.0, 1.0);
     for k in lo..=hi {
-        let (kp, km) = (plus.next(line.p - k as f64), minus.next(-line.p - k as f64));
+        let (kp, km) = (plus.next(), minus.next());
         let (u, v) = (kp + km, i * (kp - km));
         spectrum[k] -= u * line.x + v * line.y;
     }
@@ -89,6 +89,9 @@ pub(crate) fn subtract(spectrum: &mut [Complex<f64>], n: usize, line: &Fit, reac
 /// (the signs (−1)^k of both factors cancel), so the kernel is
 /// sin(π q) e^(iπq) e^(−iθ) / (n sin θ), and e^(iθ) turns by e^(−iπ/n) a bin.
 struct Kernels {
+    q: f64,
+    /// The bin the next call is for.
+    k: usize,
     numerator: Complex<f64>,
     turn: Complex<f64>,
     rotor: Complex<f64>,
@@ -99,13 +102,15 @@ impl Kernels {
     fn new(q: f64, k0: usize, n: f64) -> Self {
         let pi = std::f64::consts::PI;
         let numerator = Complex::from_polar((pi * q).sin(), pi * q);
-        Kernels { numerator, turn: Complex::from_polar(1.0, -pi / n), rotor: Complex::from_polar(1.0, pi * (q - k0 as f64) / n), n }
+        Kernels { q, k: k0, numerator, turn: Complex::from_polar(1.0, -pi / n), rotor: Complex::from_polar(1.0, pi * (q - k0 as f64) / n), n }
     }
 
-    /// The kernel at the next bin, whose x = q − k is given for the centre.
-    fn next(&mut self, x: f64) -> Complex<f64> {
+    /// The kernel at the next bin.
+    fn next(&mut self) -> Complex<f64> {
         let w = self.rotor;
         self.rotor *= self.turn;
+        let x = self.q - self.k as f64;
+        self.k += 1;
         if x.abs() < 1e-12 {
             return Complex::new(1.0, 0.0);
         }
@@ -125,7 +130,7 @@ mod tests {
             let mut r = Kernels::new(q, k0, n);
             for k in k0..k0 + 513 {
                 let x = q - k as f64;
-                let (want, got) = (kernel(x, n), r.next(x));
+                let (want, got) = (kernel(x, n), r.next());
                 // The kernel is at most 1; its far bins are ~1/(π·distance).
                 assert!((got - want).norm() <= 1e-12, "q {q} k {k}: {got} vs {want}");
             }
