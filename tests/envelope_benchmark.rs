@@ -40,7 +40,7 @@ const SUBSET_RECORDS: usize = 320;
 const SUBSET_MIN_ACCURACY: f64 = 0.70;
 const MAX_FALSE_ALARM: f64 = 0.02;
 /// What the full benchmark's 4000 records measure, as README quotes it.
-const README_ACCURACY: f64 = 0.8175;
+const README_ACCURACY: f64 = 0.81825;
 const README_FALSE_ALARM: f64 = 0.0052;
 
 #[test]
