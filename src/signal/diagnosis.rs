@@ -94,7 +94,7 @@ impl std::fmt::Display for Diagnosis {
 /// margin: a bin's scalloping and the noise on both) is another's.
 pub(crate) fn on_pattern(fam: &Family, l: &Line, df: f64) -> bool {
     let tol = pattern_tolerance(l, df);
-    if explains_hz_orders(fam, l.freq_hz, tol, 0, 0) {
+    if on_carrier(fam, l.freq_hz, tol) {
         return true;
     }
     let within = |k: usize| fam.harmonics.get(k - 1).is_none_or(|c| l.amplitude <= SIDEBAND_MARGIN * c.amplitude);
@@ -172,16 +172,14 @@ pub(crate) fn explains_hz(fam: &Family, f: f64, tol: f64, orders: i32) -> bool {
 /// As [`explains_hz`], with `orders` of the measured modulation and
 /// `pattern_orders` of the pattern's own rate (the model's, not measured).
 fn explains_hz_orders(fam: &Family, f: f64, tol: f64, orders: i32, pattern_orders: i32) -> bool {
+    on_carrier(fam, f, tol) || sideband_places(fam, f, tol, orders, pattern_orders).next().is_some()
+}
+
+/// Whether `f` lies within `tol` of a multiple k ≥ 1 of `fam`'s fundamental.
+fn on_carrier(fam: &Family, f: f64, tol: f64) -> bool {
     let f0 = fam.fundamental_hz;
-    let on = |modulation: f64, orders: i32| {
-        (-orders..=orders).any(|m| {
-            let g = f - m as f64 * modulation;
-            let k = (g / f0).round();
-            k >= 1.0 && (g - k * f0).abs() <= tol
-        })
-    };
-    on(fam.modulation_hz.unwrap_or(0.0), if fam.modulation_hz.is_some() { orders } else { 0 })
-        || fam.pattern_modulation_hz.is_some_and(|m| on(m, pattern_orders))
+    let k = (f / f0).round();
+    k >= 1.0 && (f - k * f0).abs() <= tol
 }
 
 /// The evidence of `other`'s own significant harmonics that `fam`'s
