@@ -207,6 +207,61 @@ fn whitening_keeps_the_diagnosis_with_a_gear_inside_the_band() {
     assert!((r.bpfo_hz().unwrap() / s.realised_rate_hz - 1.0).abs() < 1e-3);
 }
 
+/// Long records (40 s at 12 kHz: 0.025 Hz bins) sum combs of many hundred
+/// bins, where a noise sum's threshold must still hold: white noise with
+/// shaft harmonics is healthy, and an inner race's train (its own impulses
+/// here, not `synth`'s) is still found.
+#[test]
+fn long_records_keep_the_false_alarm_rate() {
+    use rand::SeedableRng;
+    use rand_distr::{Distribution, Normal, StandardNormal};
+    let (fs, seconds) = (12_000.0, 40.0);
+    let n = (fs * seconds) as usize;
+    let f = skf();
+    let analyzer = Analyzer::new(n, fs, EnvelopeConfig::default()).unwrap();
+    let noise = |seed: u64| -> Vec<f64> {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+        (0..n)
+            .map(|i| {
+                let t = i as f64 / fs;
+                let shaft: f64 = (1..=5).map(|h| 0.3 * (std::f64::consts::TAU * f.shaft_hz * h as f64 * t + h as f64).sin()).sum();
+                <StandardNormal as Distribution<f64>>::sample(&StandardNormal, &mut rng) + shaft
+            })
+            .collect::<Vec<f64>>()
+    };
+    for seed in 0..4 {
+        let r = analyzer.analyze(&noise(seed), &f).unwrap();
+        assert_eq!(r.diagnosis, Diagnosis::None, "healthy record {seed}: {:?}, scores {:?}", r.diagnosis, r.fault_scores);
+    }
+    // Impacts at BPFI (0.5 % spacing jitter) ringing 3 kHz (Q 10), their
+    // strength following the shaft's turn, under noise of twice their RMS.
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+    let jitter = Normal::new(0.0, 0.005).unwrap();
+    let mut x = vec![0.0; n];
+    let (fr, q) = (3_000.0, 10.0);
+    let ring: Vec<f64> = (0..400)
+        .map(|j| {
+            let t = j as f64 / fs;
+            (-std::f64::consts::PI * fr / q * t).exp() * (std::f64::consts::TAU * fr * t).sin()
+        })
+        .collect();
+    let mut t = 0.0;
+    while t < seconds {
+        let k = (t * fs) as usize;
+        let a = 1.0 + 0.8 * (std::f64::consts::TAU * f.shaft_hz * t).cos();
+        for (j, r) in ring.iter().enumerate().filter(|(j, _)| k + j < n) {
+            x[k + j] += a * r;
+        }
+        t += (1.0 + Distribution::<f64>::sample(&jitter, &mut rng)) / f.bpfi_hz;
+    }
+    let rms = (x.iter().map(|v| v * v).sum::<f64>() / n as f64).sqrt();
+    let bed = noise(11);
+    let faulty: Vec<f64> = x.iter().zip(&bed).map(|(v, b)| v / rms + 2.0 * b).collect();
+    let r = analyzer.analyze(&faulty, &f).unwrap();
+    assert_eq!(r.diagnosis, Diagnosis::Inner, "{:?}", r.fault_scores);
+    assert!(r.detected.len() == 1, "{:?}", r.detected);
+}
+
 #[test]
 fn batch_matches_single_signals_and_is_deterministic() {
     let f = skf();

@@ -110,14 +110,41 @@ const FLOOR_CELLS: usize = 32;
 const ENERGY_WIDTHS: [usize; 5] = [1, 2, 4, 8, 16];
 
 /// Q(m, x) = P(Gamma(m, 1) > x) for integer m: e^(−x) Σ_{i<m} x^i / i!.
+/// Beyond x = 700 (a sum of some 600 bins or more: long records' combs)
+/// e^(−x) underflows and the sum overflows, so there the terms are summed
+/// relative to the largest, in logarithms.
 fn gamma_tail(m: usize, x: f64) -> f64 {
-    let mut term = 1.0;
-    let mut sum = 1.0;
-    for i in 1..m {
-        term *= x / i as f64;
-        sum += term;
+    if x < 700.0 {
+        let mut term = 1.0;
+        let mut sum = 1.0;
+        for i in 1..m {
+            term *= x / i as f64;
+            sum += term;
+        }
+        return (-x).exp() * sum;
     }
-    (-x).exp() * sum
+    // ln of term i: −x + i·ln x − ln i!, largest at i = min(m − 1, ⌊x⌋).
+    let peak = (m - 1).min(x as usize);
+    let ln_peak = -x + (1..=peak).map(|i| (x / i as f64).ln()).sum::<f64>();
+    let mut sum = 1.0;
+    let mut ratio = 1.0;
+    for i in (1..=peak).rev() {
+        // term i−1 / term i = i / x
+        ratio *= i as f64 / x;
+        sum += ratio;
+        if ratio < 1e-18 * sum {
+            break;
+        }
+    }
+    ratio = 1.0;
+    for i in peak + 1..m {
+        ratio *= x / i as f64;
+        sum += ratio;
+        if ratio < 1e-18 * sum {
+            break;
+        }
+    }
+    ln_peak.exp() * sum
 }
 
 /// The energy (in floor units) that the sum of `bins` noise bins exceeds
@@ -392,5 +419,28 @@ mod tests {
         let x = gamma_threshold(3, 1e-4);
         assert!(((-x).exp() * (1.0 + x + x * x / 2.0) - 1e-4).abs() < 1e-12);
         assert!(gamma_threshold(33, 1e-3) > gamma_threshold(3, 1e-3));
+    }
+
+    /// Sums of many bins (a long record's comb): 2·Gamma(m, 1) is χ² with
+    /// 2m degrees of freedom, whose quantiles Wilson and Hilferty's cube
+    /// gives to a few parts in 10⁴ there.
+    #[test]
+    fn gamma_threshold_holds_for_sums_of_thousands_of_bins() {
+        let wilson_hilferty = |m: usize, z: f64| {
+            let k = 2.0 * m as f64;
+            0.5 * k * (1.0 - 2.0 / (9.0 * k) + z * (2.0 / (9.0 * k)).sqrt()).powi(3)
+        };
+        let mut last = 0.0;
+        for m in [500usize, 600, 700, 800, 1000, 2000, 5000, 20_000] {
+            for (p, z) in [(1e-3, 3.090_232_306_167_813), (1e-5, 4.264_890_793_922_825)] {
+                let x = gamma_threshold(m, p);
+                let want = wilson_hilferty(m, z);
+                assert!((x / want - 1.0).abs() < 1e-3, "m {m}, p {p}: {x} against {want}");
+                assert!((gamma_tail(m, x) / p - 1.0).abs() < 1e-6, "m {m}, p {p}: tail {}", gamma_tail(m, x));
+            }
+            let x = gamma_threshold(m, 1e-5);
+            assert!(x > last, "the threshold grows with the bins summed");
+            last = x;
+        }
     }
 }
