@@ -165,34 +165,31 @@ impl FloorMedian {
         }
     }
 
-    /// Adds (or removes) `values` to the counts.
+    /// Adds (or removes) `values` to the counts. Branch-free but for the
+    /// bucket's range (a value's side of the walk is a coin toss).
     #[inline]
     fn count(&mut self, values: &[f64], add: bool) {
+        let at = self.at as i64;
+        let (mut below, mut under) = (0usize, 0usize);
         for &v in values {
             debug_assert!(v >= 0.0, "floors are medians of powers");
             let b = bucket_key(v) - self.base;
-            let lower = b < self.at as i64;
-            if b < 0 {
-                if add {
-                    self.below += 1
-                } else {
-                    self.below -= 1
-                }
-            } else if (b as usize) < BUCKETS {
-                let c = &mut self.counts[b as usize];
+            below += usize::from(b < 0);
+            under += usize::from(b < at);
+            if let Some(c) = self.counts.get_mut(b as u64 as usize) {
                 if add {
                     *c += 1
                 } else {
                     *c -= 1
                 }
             }
-            if lower {
-                if add {
-                    self.under += 1
-                } else {
-                    self.under -= 1
-                }
-            }
+        }
+        if add {
+            self.below += below;
+            self.under += under;
+        } else {
+            self.below -= below;
+            self.under -= under;
         }
     }
 

@@ -405,8 +405,8 @@ impl<'a> SesView<'a> {
         let hi_lim = self.max_bin.min(self.power.len() - 1);
         let fm = f_mod.filter(|&fm| fm > 0.0);
         let orders = if fm.is_some() { orders as i32 } else { 0 };
-        // The bin intervals already summed (a few dozen at most).
-        let mut counted: Vec<(usize, usize)> = Vec::with_capacity(count * (2 * orders as usize + 1));
+        // The bins already summed, as disjoint intervals in ascending order.
+        let mut counted = CountedBins::default();
         (1..=count)
             .map(|h| {
                 let (mut energy, mut bins) = (0.0, 0);
@@ -418,13 +418,12 @@ impl<'a> SesView<'a> {
                     }
                     let (floor, r) = (self.floor(k, scratch), radius.unwrap_or_else(|| line_radius(centre, self.df)));
                     let (lo, hi) = (k.saturating_sub(r).max(1), (k + r).min(hi_lim));
-                    for j in lo..=hi {
-                        if !counted.iter().any(|&(a, b)| a <= j && j <= b) {
-                            energy += self.power[j] / floor;
-                            bins += 1;
+                    counted.add(lo, hi, |a, b| {
+                        for p in &self.power[a..=b] {
+                            energy += p / floor;
                         }
-                    }
-                    counted.push((lo, hi));
+                        bins += b - a + 1;
+                    });
                 }
                 (energy, bins)
             })
@@ -451,6 +450,42 @@ impl<'a> SesView<'a> {
         lines.sort_by(|a, b| b.snr_db.total_cmp(&a.snr_db));
         lines.truncate(count);
         lines
+    }
+}
+
+/// Bins already summed by a comb: disjoint inclusive intervals in ascending
+/// order (a few dozen at most), so that each new interval is split into its
+/// bins not yet counted in one pass, not each bin tested against every
+/// interval before it.
+#[derive(Default)]
+struct CountedBins(Vec<(usize, usize)>);
+
+impl CountedBins {
+    /// Calls `uncounted(a, b)` for each maximal run `a..=b` of `lo..=hi` not
+    /// yet counted, in ascending order, and counts `lo..=hi`.
+    fn add(&mut self, lo: usize, hi: usize, mut uncounted: impl FnMut(usize, usize)) {
+        let mut next = lo;
+        for &(a, b) in self.0.iter().filter(|&&(a, b)| b >= lo && a <= hi) {
+            if a > next {
+                uncounted(next, a - 1);
+            }
+            next = next.max(b + 1);
+        }
+        if next <= hi {
+            uncounted(next, hi);
+        }
+        // Merge: the intervals touching or overlapping lo..=hi become one.
+        let (mut a, mut b) = (lo, hi);
+        self.0.retain(|&(x, y)| {
+            let apart = y + 1 < lo || x > hi + 1;
+            if !apart {
+                a = a.min(x);
+                b = b.max(y);
+            }
+            apart
+        });
+        let at = self.0.partition_point(|&(x, _)| x < a);
+        self.0.insert(at, (a, b));
     }
 }
 

@@ -142,31 +142,35 @@ impl<'a> SesView<'a> {
 }
 
 /// Sums of e[n]·exp(−i2πf n/fs) over `blocks` consecutive sub-blocks.
-/// Four interleaved phasors keep the recurrence off the critical path; each
-/// sub-block restarts from an exact phasor so rounding cannot accumulate.
+/// Each sub-block's sum is its start's phasor times Σ e[a+j]·exp(−i2πf j/fs),
+/// the phasors of j taken from one table shared by every sub-block: a real
+/// by complex product per sample (no phasor recurrence), each phasor exact.
 pub(super) fn sub_block_sums(e: &[f64], fs: f64, f: f64, blocks: usize, out: &mut Vec<Complex<f64>>) {
     let m = e.len();
     let theta = -std::f64::consts::TAU * f / fs;
-    let rot4 = Complex::from_polar(1.0, 4.0 * theta);
-    let offsets = [Complex::new(1.0, 0.0), Complex::from_polar(1.0, theta), Complex::from_polar(1.0, 2.0 * theta), Complex::from_polar(1.0, 3.0 * theta)];
+    let longest = m.div_ceil(blocks.max(1));
+    let (cos, sin): (Vec<f64>, Vec<f64>) = (0..longest).map(|j| (theta * j as f64).sin_cos()).map(|(s, c)| (c, s)).unzip();
     out.clear();
     for b in 0..blocks {
         let (a, z) = (b * m / blocks, (b + 1) * m / blocks);
-        let start = Complex::from_polar(1.0, theta * a as f64);
-        let mut p = offsets.map(|o| start * o);
-        let mut acc = [Complex::new(0.0, 0.0); 4];
         let chunk = &e[a..z];
-        let mut quads = chunk.chunks_exact(4);
-        for q in &mut quads {
+        // Four lanes each, so that the sums vectorise.
+        let (mut re, mut im) = ([0.0f64; 4], [0.0f64; 4]);
+        let (quads, c4, s4) = (chunk.chunks_exact(4), cos[..chunk.len()].chunks_exact(4), sin[..chunk.len()].chunks_exact(4));
+        let tail = quads.remainder().len();
+        for ((q, c), s) in quads.zip(c4).zip(s4) {
             for j in 0..4 {
-                acc[j] += p[j] * q[j];
-                p[j] *= rot4;
+                re[j] += q[j] * c[j];
+                im[j] += q[j] * s[j];
             }
         }
-        for (j, &v) in quads.remainder().iter().enumerate() {
-            acc[j] += p[j] * v;
+        let base = chunk.len() - tail;
+        for j in base..chunk.len() {
+            re[j - base] += chunk[j] * cos[j];
+            im[j - base] += chunk[j] * sin[j];
         }
-        out.push(acc[0] + acc[1] + acc[2] + acc[3]);
+        let sum = Complex::new((re[0] + re[1]) + (re[2] + re[3]), (im[0] + im[1]) + (im[2] + im[3]));
+        out.push(Complex::from_polar(1.0, theta * a as f64) * sum);
     }
 }
 

@@ -115,3 +115,32 @@ fn a_train_beyond_the_window_is_not_the_family() {
         assert!(inside.present() && (inside.fundamental_hz - 1.13 * F0).abs() < DF, "seed {seed}: {:.3} Hz", inside.fundamental_hz);
     }
 }
+
+/// Counting a comb's bins interval by interval gives each bin once, to the
+/// first interval that reaches it, in ascending order within each: what
+/// testing each bin against every earlier interval gives.
+#[test]
+fn counted_bins_give_each_bin_once_to_its_first_interval() {
+    use super::CountedBins;
+    let mut seed = 0x2545_f491_4f6c_dd1du64;
+    let mut next = |n: u64| {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        (seed % n) as usize
+    };
+    for _ in 0..500 {
+        let mut counted = CountedBins::default();
+        let mut earlier: Vec<(usize, usize)> = Vec::new();
+        for _ in 0..1 + next(40) {
+            let lo = next(300);
+            let hi = lo + next(30);
+            let mut got = Vec::new();
+            counted.add(lo, hi, |a, b| got.extend(a..=b));
+            let want: Vec<usize> = (lo..=hi).filter(|&j| !earlier.iter().any(|&(a, b)| a <= j && j <= b)).collect();
+            assert_eq!(got, want, "interval {lo}..={hi} after {earlier:?}");
+            earlier.push((lo, hi));
+        }
+        assert!(counted.0.windows(2).all(|w| w[0].1 + 1 < w[1].0), "disjoint, apart and ascending: {:?}", counted.0);
+    }
+}
