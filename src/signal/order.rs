@@ -104,27 +104,29 @@ impl<'a> SesView<'a> {
             phase.push(acc);
         }
         // The line's phase in cycles at every sample: fc·t plus the tracked
-        // deviation, interpolated between window centres and held at the ends.
-        let tau = std::f64::consts::TAU;
+        // deviation, interpolated between window centres and held at the ends
+        // (the deviation first, segment by segment, then the cycles).
         cycles.clear();
-        let mut j = 0;
-        for n in 0..m {
-            let x = n as f64;
-            while j + 1 < count && centres[j + 1] <= x {
-                j += 1;
+        let mut n = 0;
+        while n < m && n as f64 <= centres[0] {
+            cycles.push(phase[0]);
+            n += 1;
+        }
+        for j in 0..count - 1 {
+            let (a, b) = (centres[j], centres[j + 1]);
+            let slope = (phase[j + 1] - phase[j]) / (b - a);
+            while n < m && (n as f64) < b {
+                cycles.push(phase[j] + (n as f64 - a) * slope);
+                n += 1;
             }
-            let dev = if x <= centres[0] {
-                phase[0]
-            } else if j + 1 >= count {
-                phase[count - 1]
-            } else {
-                let t = (x - centres[j]) / (centres[j + 1] - centres[j]);
-                phase[j] + t * (phase[j + 1] - phase[j])
-            };
-            let c = fc * x / self.fs_env + dev / tau;
-            // The phase only goes forward (a rate is positive).
-            let last = cycles.last().copied().unwrap_or(f64::NEG_INFINITY);
-            cycles.push(c.max(last));
+        }
+        cycles.resize(m, phase[count - 1]);
+        let (rate, per_radian) = (fc / self.fs_env, 1.0 / std::f64::consts::TAU);
+        // The phase only goes forward (a rate is positive).
+        let mut last = f64::NEG_INFINITY;
+        for (n, c) in cycles.iter_mut().enumerate() {
+            last = (rate * n as f64 + *c * per_radian).max(last);
+            *c = last;
         }
         let (c0, c1) = (cycles[0], cycles[m - 1]);
         if !(c1 > c0) {
