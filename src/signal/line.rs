@@ -125,7 +125,7 @@ fn gamma_tail(m: usize, x: f64) -> f64 {
     }
     // ln of term i: −x + i·ln x − ln i!, largest at i = min(m − 1, ⌊x⌋).
     let peak = (m - 1).min(x as usize);
-    let ln_peak = -x + (1..=peak).map(|i| (x / i as f64).ln()).sum::<f64>();
+    let ln_peak = -x + peak as f64 * x.ln() - libm::lgamma(peak as f64 + 1.0);
     let mut sum = 1.0;
     let mut ratio = 1.0;
     for i in (1..=peak).rev() {

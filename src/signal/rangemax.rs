@@ -23,8 +23,10 @@ pub(crate) fn argmax(v: &[f64], lo: usize, hi: usize) -> usize {
 /// Window maxima of one slice for windows whose ends mostly move forward.
 #[derive(Default)]
 pub(crate) struct SlidingArgmax {
-    /// Indices of the window whose values strictly decrease from `head` on.
-    queue: Vec<usize>,
+    /// (value, index) of the window's candidates, values strictly
+    /// decreasing from `head` on (the value kept beside its index spares the
+    /// comparisons a dependent load).
+    queue: Vec<(f64, usize)>,
     head: usize,
     /// The current window's first index and one past its last.
     lo: usize,
@@ -50,15 +52,15 @@ impl SlidingArgmax {
             self.head = 0;
             self.end = lo;
         }
-        for j in self.end..=hi {
+        for (j, &x) in v[self.end..=hi].iter().enumerate() {
             // `<=`: of equal values the later one stays (the last maximum).
-            while self.queue.len() > self.head && v[self.queue[self.queue.len() - 1]] <= v[j] {
+            while self.queue.len() > self.head && self.queue[self.queue.len() - 1].0 <= x {
                 self.queue.pop();
             }
-            self.queue.push(j);
+            self.queue.push((x, self.end + j));
         }
         self.end = hi + 1;
-        while self.queue[self.head] < lo {
+        while self.queue[self.head].1 < lo {
             self.head += 1;
         }
         self.lo = lo;
@@ -67,7 +69,7 @@ impl SlidingArgmax {
             self.queue.drain(..self.head);
             self.head = 0;
         }
-        self.queue[self.head]
+        self.queue[self.head].1
     }
 }
 
