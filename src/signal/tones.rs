@@ -47,20 +47,39 @@ pub(crate) fn remove_isolated_tones(spectrum: &mut [Complex<f64>], n: usize, df:
         return removed;
     }
     let mut power: Vec<f64> = spectrum.iter().map(|c| c.norm_sqr()).collect();
-    // The local median, per block (the spectrum's level varies slowly).
+    // The local median, per block (the spectrum's level varies slowly), of
+    // the spectrum as it came: found when first needed (NaN until then),
+    // since most blocks hold no line that stands out and no neighbour of one.
+    let original = power.clone();
     let blocks = bins.div_ceil(BLOCK);
-    let medians: Vec<f64> = (0..blocks)
-        .map(|b| {
-            let lo = (b * BLOCK).max(1);
-            let hi = ((b + 1) * BLOCK).min(bins);
-            let part = &power[lo..hi];
-            kth_smallest(&[part], part.len() / 2, scratch)
-        })
-        .collect();
-    let median = |k: usize| medians[(k / BLOCK).min(blocks - 1)];
+    let block_bins = |b: usize| ((b * BLOCK).max(1), ((b + 1) * BLOCK).min(bins));
+    let medians = std::cell::RefCell::new((vec![f64::NAN; blocks], scratch));
+    let median = |k: usize| {
+        let b = (k / BLOCK).min(blocks - 1);
+        let (m, scratch) = &mut *medians.borrow_mut();
+        if m[b].is_nan() {
+            let (lo, hi) = block_bins(b);
+            let part = &original[lo..hi];
+            m[b] = kth_smallest(&[part], part.len() / 2, scratch);
+        }
+        m[b]
+    };
     // A local maximum far above the median.
     let stands_out = |power: &[f64], k: usize| power[k] >= TONE_OVER_MEDIAN * median(k) && power[k] >= power[k - 1] && power[k] > power[k + 1];
-    let mut candidates: Vec<usize> = (2..bins - 2).filter(|&k| stands_out(&power, k)).collect();
+    // A block whose median exceeds a thousandth of its largest value holds
+    // no such maximum: more than half its values lie above that thousandth
+    // (a count, not a selection).
+    let may_stand_out = |b: usize| {
+        let (lo, hi) = block_bins(b);
+        let part = &original[lo..hi];
+        let top = part.iter().fold(0.0f64, |a, &v| a.max(v)) / TONE_OVER_MEDIAN;
+        part.iter().filter(|&&v| v <= top).count() > part.len() / 2
+    };
+    let mut candidates: Vec<usize> = (0..blocks)
+        .filter(|&b| may_stand_out(b))
+        .flat_map(|b| (b * BLOCK).max(2)..((b + 1) * BLOCK).min(bins - 2))
+        .filter(|&k| stands_out(&power, k))
+        .collect();
     candidates.sort_by(|&a, &b| power[b].total_cmp(&power[a]));
     let ranges: Vec<(usize, usize)> = spacings
         .iter()
