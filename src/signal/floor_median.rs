@@ -69,13 +69,12 @@ fn minus(r: (usize, usize), a: (usize, usize), b: (usize, usize)) -> impl Iterat
 /// (two disjoint half-open index ranges: a neighbourhood less the line's
 /// own bins), kept as the window slides.
 pub(crate) struct FloorMedian {
+    /// Values per bucket, and last those above the counted buckets or below.
     counts: Vec<u32>,
     /// Bucket key of `counts[0]`.
     base: i64,
-    /// Window values below the counted buckets.
-    below: usize,
-    /// The walk's bucket, and the window values in buckets below it
-    /// (`below` included).
+    /// The walk's bucket, and the window values in buckets below it (and
+    /// below the counted buckets).
     at: usize,
     under: usize,
     window: Option<[(usize, usize); 2]>,
@@ -84,7 +83,7 @@ pub(crate) struct FloorMedian {
 
 impl Default for FloorMedian {
     fn default() -> Self {
-        Self { counts: vec![0; BUCKETS], base: 0, below: 0, at: 0, under: 0, window: None, exact: Vec::new() }
+        Self { counts: vec![0; BUCKETS + 1], base: 0, at: 0, under: 0, window: None, exact: Vec::new() }
     }
 }
 
@@ -157,7 +156,6 @@ impl FloorMedian {
     fn recount(&mut self, parts: &[&[f64]; 2], centre: f64) {
         self.counts.fill(0);
         self.base = bucket_key(centre.max(0.0)) - (OCTAVES << MANTISSA_BITS);
-        self.below = 0;
         self.at = (OCTAVES << MANTISSA_BITS) as usize;
         self.under = 0;
         for p in parts {
@@ -165,30 +163,27 @@ impl FloorMedian {
         }
     }
 
-    /// Adds (or removes) `values` to the counts. Branch-free but for the
-    /// bucket's range (a value's side of the walk is a coin toss).
+    /// Adds (or removes) `values` to the counts. Branch-free: a value's
+    /// side of the walk is a coin toss, and one in ten falls outside the
+    /// counted octaves (those go to a last bucket that no walk reads).
     #[inline]
     fn count(&mut self, values: &[f64], add: bool) {
         let at = self.at as i64;
-        let (mut below, mut under) = (0usize, 0usize);
+        let mut under = 0usize;
         for &v in values {
             debug_assert!(v >= 0.0, "floors are medians of powers");
             let b = bucket_key(v) - self.base;
-            below += usize::from(b < 0);
             under += usize::from(b < at);
-            if let Some(c) = self.counts.get_mut(b as u64 as usize) {
-                if add {
-                    *c += 1
-                } else {
-                    *c -= 1
-                }
+            let c = &mut self.counts[(b as u64).min(BUCKETS as u64) as usize];
+            if add {
+                *c += 1
+            } else {
+                *c -= 1
             }
         }
         if add {
-            self.below += below;
             self.under += under;
         } else {
-            self.below -= below;
             self.under -= under;
         }
     }
