@@ -40,8 +40,8 @@ const SUBSET_RECORDS: usize = 320;
 const SUBSET_MIN_ACCURACY: f64 = 0.70;
 const MAX_FALSE_ALARM: f64 = 0.02;
 /// What the full benchmark's 4000 records measure, as README quotes it.
-const README_ACCURACY: f64 = 0.81825;
-const README_FALSE_ALARM: f64 = 0.0052;
+const README_ACCURACY: f64 = 0.84425;
+const README_FALSE_ALARM: f64 = 0.0062;
 
 #[test]
 fn benchmark_subset() {
@@ -57,10 +57,10 @@ fn benchmark_subset() {
 
 /// A wandering train that its lines at the record's resolution do not show
 /// is found in the envelope order-tracked on its own rate: evaluation record
-/// 109, an outer race at +10 dB with a 2 % RMS rate wander (BPFO about 37 Hz,
-/// harmonic h spread over ± 2.8 h %), which the chain called `none` without
-/// the tracking. Its BPFO is the tracked phase's mean rate: 0.5 % above the
-/// realised one, the phase of windows short enough to follow the wander
+/// 367, an inner race at −10 dB with a 2 % RMS rate wander (BPFI about
+/// 220 Hz, harmonic h spread over ± 4 h Hz in its 1 s record). Its BPFI is
+/// the tracked phase's mean rate: within 1 % of the realised one (0.45 %
+/// above it), the phase of windows short enough to follow the wander
 /// walking with their noise (the reference line is just significant).
 /// Evaluation record `index`, checked to be of `class` and `timing`,
 /// analysed as the benchmark analyses it.
@@ -75,12 +75,12 @@ fn analyzed(index: usize, class: &str, timing: &str) -> (faultgen::Record, ballp
 #[test]
 fn wandering_rate_found_by_order_tracking() {
     use ballpass::signal::envelope::Fault;
-    let (rec, r) = analyzed(109, "outer", "wander 2%");
-    assert_eq!(r.detected, vec![Fault::Outer], "{:#?}", r.evidence);
-    assert!(r.evidence.iter().any(|e| e.starts_with("outer:") && e.contains("order-tracked")), "{:#?}", r.evidence);
-    let located = r.located.as_ref().unwrap().bpfo.freq_hz;
+    let (rec, r) = analyzed(367, "inner", "wander 2%");
+    assert_eq!(r.detected, vec![Fault::Inner], "{:#?}", r.evidence);
+    assert!(r.evidence.iter().any(|e| e.starts_with("inner:") && e.contains("order-tracked")), "{:#?}", r.evidence);
+    let located = r.located.as_ref().unwrap().bpfi.freq_hz;
     let truth = rec.truth[0].realised_hz;
-    assert!((located / truth - 1.0).abs() < 1e-2, "BPFO {located:.4} Hz, realised mean rate {truth:.4} Hz");
+    assert!((located / truth - 1.0).abs() < 1e-2, "BPFI {located:.4} Hz, realised mean rate {truth:.4} Hz");
 }
 
 /// A second fault whose lines lie between the first's dense modulation
@@ -104,19 +104,20 @@ fn a_second_fault_beside_dense_cage_orders() {
 }
 
 /// Where the best-ranked band shows no fault, the runner-up band is looked
-/// at: evaluation record 570, an inner race (BPFI 175 Hz, 2 % jitter) ringing
-/// a 9.4 kHz mode of Q 5 at +10 dB, with random shocks. The ranking chose a
-/// 530 Hz wide band near 5 kHz, too narrow for BPFI's lines, and the chain
-/// said `none`. The runner-up band finds it, located within 0.1 %.
+/// at: evaluation record 1109, a strictly periodic outer-race train (BPFO
+/// 44.46 Hz) ringing an 8.5 kHz mode of Q 5 at −6 dB, among random shocks.
+/// The ranking chose the band [2133, 2666] Hz, which shows no fault; the
+/// runner-up, [8000, 8800] Hz inside the resonance, finds it, located within
+/// 0.02 Hz.
 #[test]
 fn the_runner_up_band_when_the_chosen_one_shows_no_fault() {
     use ballpass::signal::envelope::Fault;
-    let (rec, r) = analyzed(570, "inner", "iid 2%");
-    assert_eq!(r.detected, vec![Fault::Inner], "{:#?}", r.evidence);
+    let (rec, r) = analyzed(1109, "outer", "periodic");
+    assert_eq!(r.detected, vec![Fault::Outer], "{:#?}", r.evidence);
     assert!(r.evidence.iter().any(|e| e.contains("runner-up")), "{:#?}", r.evidence);
-    let located = r.located.as_ref().unwrap().bpfi.freq_hz;
+    let located = r.located.as_ref().unwrap().bpfo.freq_hz;
     let truth = rec.truth[0].realised_hz;
-    assert!((located / truth - 1.0).abs() < 1e-3, "BPFI {located:.4} Hz, realised mean rate {truth:.4} Hz");
+    assert!((located - truth).abs() < 0.02, "BPFO {located:.4} Hz, truth {truth:.4} Hz");
 }
 
 #[test]

@@ -14,8 +14,10 @@
 //!    band's bins — so the squared envelope |z|² is computed decimated
 //!    (it is band-limited to the band's width) yet exact, at the record's
 //!    full resolution fs/N;
-//! 5. isolated shocks clipped ([`super::select::clip_shocks`]), then the
-//!    squared envelope spectrum (SES): real FFT of |z|² − mean;
+//! 5. the squared envelope clipped at 20 times its median
+//!    ([`super::select::clip_envelope`]: shocks, and the impacts' strength
+//!    scatter), then the squared envelope spectrum (SES): real FFT of
+//!    |z|² − mean;
 //! 6. fault-frequency location in the search windows ([`super::search`]:
 //!    kinematic, or the dynamic model's), harmonics, sidebands, scores,
 //!    every family present, diagnosis ([`super::findings`]);
@@ -405,10 +407,6 @@ impl Analyzer {
             format!("isolated tones removed before demodulation (no pair of neighbours at a fault's spacing): {} Hz", hz.join(", "))
         });
 
-        let duration = self.len as f64 / self.fs;
-        // Impacts the record holds at the slowest rate searched (for the
-        // shock clipping); without a bearing, ten a second.
-        let impacts = target.as_ref().map_or(10.0 * duration, |t| t.1.slowest_impacts() * duration);
         let targets: Option<[Target; 3]> = target.as_ref().map(|(_, s)| {
             [Target { fault: Fault::Outer, window: s.bpfo }, Target { fault: Fault::Inner, window: s.bpfi }, Target { fault: Fault::Ball, window: s.bsf }]
         });
@@ -424,7 +422,7 @@ impl Analyzer {
                 match &targets {
                     Some(t) => {
                         let shaft = target.as_ref().filter(|t| t.1.source == SearchSource::Kinematic).map(|t| t.0.shaft_hz);
-                        let (pick, next) = select::select(k, &ws.spectrum, df, min_band, t, impacts, shaft, &self.planners, &mut ws.select).ok_or_else(|| no_band(min_band))?;
+                        let (pick, next) = select::select(k, &ws.spectrum, df, min_band, t, shaft, &self.planners, &mut ws.select).ok_or_else(|| no_band(min_band))?;
                         runner_up = next;
                         (pick.level_index, pick.bins, Some(pick.level), "targeted")
                     }
@@ -437,7 +435,7 @@ impl Analyzer {
             (None, None) => unreachable!("a band mode is always planned"),
         };
         let target = target.as_ref().map(|(f, s)| (*f, s));
-        let mut first = self.demodulated(ws, x.len(), plan_index, (b0, b1), level, band_source, impacts, target, want_ses)?;
+        let mut first = self.demodulated(ws, x.len(), plan_index, (b0, b1), level, band_source, target, want_ses)?;
         // The band ranking's score is a cheaper statistic than the
         // findings': where its best band shows no fault, the runner-up's
         // may (another resonance, one a tone or a gear does not occupy).
@@ -445,7 +443,7 @@ impl Analyzer {
         // no energy in) leaves the chosen band's findings as they are.
         if first.0.detected.is_empty() {
             if let Some(p) = runner_up {
-                let second = self.demodulated(ws, x.len(), p.level_index, p.bins, Some(p.level), "targeted", impacts, target, want_ses);
+                let second = self.demodulated(ws, x.len(), p.level_index, p.bins, Some(p.level), "targeted", target, want_ses);
                 if let Some((mut report, ses)) = second.ok().filter(|(r, _)| !r.detected.is_empty()) {
                     report.evidence.push(format!(
                         "band: the best-ranked band [{:.0}, {:.0}] Hz showed no fault; this is the runner-up",
@@ -471,7 +469,6 @@ impl Analyzer {
         (b0, b1): (usize, usize),
         level: Option<f64>,
         band_source: &'static str,
-        impacts: f64,
         target: Option<(&FaultFrequencies, &Search)>,
         want_ses: bool,
     ) -> Result<(Report, Option<EnvelopeSpectrum>), EnvelopeError> {
@@ -492,7 +489,7 @@ impl Analyzer {
         }
         plan.inverse.process_with_scratch(band, &mut ws.complex_scratch);
 
-        // Squared envelope, its moments (spectral kurtosis), shocks clipped, mean removed.
+        // Squared envelope, its moments (spectral kurtosis), clipped, mean removed.
         let env = &mut ws.envelope[..m];
         let (mut m2, mut m4) = (0.0, 0.0);
         for (e, z) in env.iter_mut().zip(band.iter()) {
@@ -506,7 +503,7 @@ impl Analyzer {
             return Err(EnvelopeError::EmptyBand { lo_hz: band_hz[0], hi_hz: band_hz[1] });
         }
         let kurtosis = (m4 / m as f64) / (m2 / m as f64).powi(2) - 2.0;
-        let clipped = select::clip_shocks(env, impacts, &mut ws.sort);
+        let clipped = select::clip_envelope(env, &mut ws.sort);
         let env_mean = lanes_sum(env, |e| e) / m as f64;
         env.iter_mut().for_each(|e| *e -= env_mean);
 

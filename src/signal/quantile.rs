@@ -3,7 +3,7 @@
 //! order) as `select_nth_unstable_by(k, f64::total_cmp)` on their
 //! concatenation gives.
 //!
-//! The shock-clipping quantile, the band scores' segment medians and the
+//! The clipping's median, the band scores' segment medians and the
 //! tones' local medians ask for one order statistic of many values each
 //! (the noise floors' medians are estimated instead: `floor_median`). A strided sample brackets the
 //! wanted rank between two of its own order statistics; one counting pass

@@ -97,7 +97,7 @@ pub struct Report {
     /// The search windows used (absent without fault frequencies).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub search: Option<Search>,
-    /// Share of the squared envelope's samples clipped as isolated shocks.
+    /// Share of the squared envelope's samples clipped (above 20 times the median sample).
     pub clipped_fraction: f64,
 }
 

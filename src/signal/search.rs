@@ -156,9 +156,4 @@ impl Search {
             .max_by(|a, b| a.1.total_cmp(&b.1))
             .expect("three entries")
     }
-
-    /// The lowest impact rate searched (BPFO, BPFI or 2 × BSF), Hz.
-    pub fn slowest_impacts(&self) -> f64 {
-        self.bpfo.lo_hz.min(self.bpfi.lo_hz).min(2.0 * self.bsf.lo_hz)
-    }
 }

@@ -21,8 +21,8 @@
 //!
 //! Each band's complex envelope is computed with enough zero padding that
 //! its squared envelope spectrum is free of aliasing up to the harmonics
-//! scored. The same shock clipping as the final analysis applies
-//! ([`clip_shocks`]). The score's choice of band is one more place for noise
+//! scored. The same clipping as the final analysis applies
+//! ([`clip_envelope`]). The score's choice of band is one more place for noise
 //! to look like a fault; the diagnosis threshold is calibrated with it.
 
 use std::collections::HashMap;
@@ -42,10 +42,9 @@ use super::search::Window;
 /// exponential bins: what noise alone gives a harmonic of the comb.
 const NOISE_DB_PER_HARMONIC: f64 = 2.28;
 
-/// A squared-envelope sample above this many times the typical impact's
-/// level is clipped to it (an impact more than three times the amplitude of
-/// the typical one is an isolated shock, not the fault's periodic train).
-pub const SHOCK_RATIO: f64 = 9.0;
+/// A squared-envelope sample above this many times the median sample is
+/// clipped to it ([`clip_envelope`]).
+pub const CLIP_RATIO: f64 = 20.0;
 
 /// One family to look for.
 #[derive(Clone, Copy, Debug)]
@@ -146,20 +145,25 @@ impl SelectScratch {
     }
 }
 
-/// Clips the isolated shocks of a squared envelope `env` (M samples over a
-/// record that should hold about `impacts` fault impacts): the typical
-/// impact's level is taken as the quantile that half the impacts' peak
-/// samples exceed, and samples above [`SHOCK_RATIO`] times it are set to
-/// that ceiling. Noise alone never reaches it (for M = 25 000 and 100
-/// impacts the ceiling is 56 times the mean). Returns the number clipped.
-pub(crate) fn clip_shocks(env: &mut [f64], impacts: f64, sort: &mut Vec<f64>) -> usize {
+/// Limits a squared envelope `env` to [`CLIP_RATIO`] times its median
+/// sample; returns the number of samples clipped.
+///
+/// Narrow-band Gaussian noise has an exponential squared envelope, which
+/// exceeds 20 times its median (13.9 times its mean) with probability
+/// 2⁻²⁰ ≈ 10⁻⁶: noise passes as it is, and so do the SES's noise statistics
+/// that the significance tests assume. What stands higher is clipped: a
+/// shock, whose flat spectrum
+/// would bury the train's lines, and the peaks of the fault's own impacts
+/// at positive SNR. A train clipped keeps its timing, so its lines stay,
+/// but not its impacts' strength scatter, whose random part would raise
+/// the SES floor about every line (the pedestal a strong train stands on),
+/// nor a strong train's dominance over a weaker one (two faults at once).
+pub(crate) fn clip_envelope(env: &mut [f64], sort: &mut Vec<f64>) -> usize {
     let m = env.len();
     if m < 16 {
         return 0;
     }
-    let above = (0.5 * impacts).clamp(2.0, m as f64 / 4.0);
-    let index = m - 1 - (above as usize).min(m - 1);
-    let ceiling = SHOCK_RATIO * kth_smallest(&[&*env], index, sort);
+    let ceiling = CLIP_RATIO * kth_smallest(&[&*env], m / 2, sort);
     if !(ceiling > 0.0) {
         return 0;
     }
@@ -335,7 +339,7 @@ const RANK_MARGIN_DB: f64 = 0.5;
 /// in the first `usable` bins clear of aliasing, with the FFTs of length
 /// `len` in double precision.
 #[allow(clippy::too_many_arguments)]
-fn band_power_f64(spectrum: &[Complex<f64>], (lo, hi): (usize, usize), len: usize, impacts: f64, planners: &Mutex<Planners>, sc: &mut SelectScratch) {
+fn band_power_f64(spectrum: &[Complex<f64>], (lo, hi): (usize, usize), len: usize, planners: &Mutex<Planners>, sc: &mut SelectScratch) {
     let (inverse, forward) = sc.plans(len, planners);
     sc.buffer.clear();
     sc.buffer.extend_from_slice(&spectrum[lo..hi]);
@@ -347,7 +351,7 @@ fn band_power_f64(spectrum: &[Complex<f64>], (lo, hi): (usize, usize), len: usiz
     inverse.process_with_scratch(&mut sc.buffer, &mut sc.fft_scratch[..need]);
     sc.env.clear();
     sc.env.extend(sc.buffer.iter().map(|z| z.norm_sqr()));
-    clip_shocks(&mut sc.env, impacts, &mut sc.sort);
+    clip_envelope(&mut sc.env, &mut sc.sort);
     let mean = sc.env.iter().sum::<f64>() / len as f64;
     sc.env.iter_mut().for_each(|e| *e -= mean);
     sc.ses.resize(len / 2 + 1, Complex::new(0.0, 0.0));
@@ -362,9 +366,9 @@ fn band_power_f64(spectrum: &[Complex<f64>], (lo, hi): (usize, usize), len: usiz
 }
 
 /// As [`band_power_f64`], with both FFTs in single precision (the squared
-/// envelope, its shock clipping and mean, and the power in double).
+/// envelope, its clipping and mean, and the power in double).
 #[allow(clippy::too_many_arguments)]
-fn band_power_f32(spectrum: &[Complex<f64>], (lo, hi): (usize, usize), len: usize, impacts: f64, planners: &Mutex<Planners>, sc: &mut SelectScratch) {
+fn band_power_f32(spectrum: &[Complex<f64>], (lo, hi): (usize, usize), len: usize, planners: &Mutex<Planners>, sc: &mut SelectScratch) {
     let (inverse, forward) = sc.plans32(len, planners);
     let r = &mut sc.single;
     r.buffer.clear();
@@ -380,7 +384,7 @@ fn band_power_f32(spectrum: &[Complex<f64>], (lo, hi): (usize, usize), len: usiz
         let (a, b) = (z.re as f64, z.im as f64);
         a * a + b * b
     }));
-    clip_shocks(&mut sc.env, impacts, &mut sc.sort);
+    clip_envelope(&mut sc.env, &mut sc.sort);
     let mean = sc.env.iter().sum::<f64>() / len as f64;
     r.env.clear();
     r.env.extend(sc.env.iter().map(|&e| (e - mean) as f32));
@@ -454,7 +458,6 @@ pub(crate) fn select(
     df: f64,
     min_band_hz: f64,
     targets: &[Target],
-    impacts_per_record: f64,
     shaft_hz: Option<f64>,
     planners: &Mutex<Planners>,
     sc: &mut SelectScratch,
@@ -471,7 +474,7 @@ pub(crate) fn select(
     let mut ranks = std::mem::take(&mut sc.ranks);
     ranks.clear();
     for &(_, _, bins, len) in &bands {
-        band_power_f32(spectrum, bins, len, impacts_per_record, planners, sc);
+        band_power_f32(spectrum, bins, len, planners, sc);
         ranks.push(power_score(&combs, sc));
     }
     let top = ranks.iter().copied().fold(f64::NEG_INFINITY, f64::max);
@@ -493,7 +496,7 @@ pub(crate) fn select(
     let mut best: Option<(f64, usize)> = None;
     for i in close {
         let (_, _, bins, len) = bands[i];
-        band_power_f64(spectrum, bins, len, impacts_per_record, planners, sc);
+        band_power_f64(spectrum, bins, len, planners, sc);
         let score = power_score(&combs, sc);
         if best.is_none_or(|b| score > b.0) {
             best = Some((score, i));
@@ -520,7 +523,6 @@ fn select_exact(
     df: f64,
     min_band_hz: f64,
     targets: &[Target],
-    impacts_per_record: f64,
     shaft_hz: Option<f64>,
     planners: &Mutex<Planners>,
     sc: &mut SelectScratch,
@@ -530,7 +532,7 @@ fn select_exact(
     let mut best: Option<(f64, Pick)> = None;
     let mut scores = Vec::new();
     for &(li, level, bins, len) in &bands {
-        band_power_f64(spectrum, bins, len, impacts_per_record, planners, sc);
+        band_power_f64(spectrum, bins, len, planners, sc);
         let score = power_score(&combs, sc);
         scores.push(score);
         if best.as_ref().is_none_or(|b| score > b.0) {

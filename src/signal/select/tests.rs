@@ -1,6 +1,6 @@
 //! The band scores against the plain scan, the reciprocal rounding against
 //! the division, the single-precision ranking against scoring every band in
-//! double precision, and the shock clipping.
+//! double precision, and the clipping of the squared envelope.
 
 use super::*;
 use crate::signal::rounding::round;
@@ -148,15 +148,14 @@ fn single_precision_ranking_chooses_the_exact_band() {
         let amplitude = [0.0, 0.3, 1.0, 3.0][(trial as usize / 4) % 3 + 1];
         let resonance = [4_000.0, 9_000.0, 17_000.0][trial as usize % 3];
         let spectrum = record_spectrum(n, fs, rate, resonance, amplitude, (trial % 3) as usize, trial);
-        let impacts = bsf * 0.85 * n as f64 / fs;
         let shaft_hz = (trial % 2 == 0).then_some(shaft);
         let (bands, _) = candidate_bands(&tree, df, min_band, &targets);
         assert!(bands.len() > 10, "{} bands", bands.len());
         bands_seen += bands.len();
-        let (exact, scores) = select_exact(&tree, &spectrum, df, min_band, &targets, impacts, shaft_hz, &planners, &mut sc);
+        let (exact, scores) = select_exact(&tree, &spectrum, df, min_band, &targets, shaft_hz, &planners, &mut sc);
         let top = scores.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         for (&(_, _, bins, len), &exact_score) in bands.iter().zip(&scores) {
-            band_power_f32(&spectrum, bins, len, impacts, &planners, &mut sc);
+            band_power_f32(&spectrum, bins, len, &planners, &mut sc);
             let single = power_score(&comb_bins(df, &targets, shaft_hz), &mut sc);
             if exact_score.is_finite() {
                 worst = worst.max((single - exact_score).abs());
@@ -167,7 +166,7 @@ fn single_precision_ranking_chooses_the_exact_band() {
                 rescored += 1;
             }
         }
-        let (got, runner_up) = select(&tree, &spectrum, df, min_band, &targets, impacts, shaft_hz, &planners, &mut sc).unwrap();
+        let (got, runner_up) = select(&tree, &spectrum, df, min_band, &targets, shaft_hz, &planners, &mut sc).unwrap();
         let exact = exact.unwrap();
         assert_eq!((got.level_index, got.bins), (exact.level_index, exact.bins), "trial {trial}: scores {scores:.3?}");
         // The runner-up is another place in the spectrum, not the choice again.
@@ -181,19 +180,34 @@ fn single_precision_ranking_chooses_the_exact_band() {
 }
 
 #[test]
-fn clipping_spares_noise_and_a_periodic_train_but_not_a_shock() {
-    // Exponential-like noise: nothing clipped.
-    let mut noise: Vec<f64> = (0..20_000).map(|i| -((((i * 7919) % 10_007) as f64 + 0.5) / 10_007.0).ln()).collect();
-    assert_eq!(clip_shocks(&mut noise, 100.0, &mut Vec::new()), 0);
-    // 100 equal impacts and one 10× shock (100× in the squared envelope).
-    let mut e = vec![1.0; 20_000];
+fn clipping_spares_noise_keeps_a_trains_timing_and_takes_its_strength_scatter() {
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha12Rng;
+    let mut rng = ChaCha12Rng::seed_from_u64(11);
+    // Exponential noise (a narrow-band Gaussian's squared envelope): it
+    // exceeds the ceiling with probability 2⁻²⁰, so 200 000 samples keep
+    // all but at most a few (0.19 expected).
+    let noise: Vec<f64> = (0..200_000).map(|_| -(1.0 - rng.random::<f64>()).ln()).collect();
+    let mut clipped = noise.clone();
+    assert!(clip_envelope(&mut clipped, &mut Vec::new()) <= 2);
+    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+    assert!((mean(&clipped) / mean(&noise) - 1.0).abs() < 1e-5);
+    // A periodic train of impacts whose strengths scatter tenfold, and one
+    // shock 100 times the strongest: every peak is clipped to the same
+    // ceiling (20 times the median, the noise's), so the train's strengths
+    // no longer differ, and the samples between stay.
+    let mut e: Vec<f64> = noise[..20_000].to_vec();
     for k in 0..100 {
-        e[k * 200 + 7] = 50.0;
+        e[k * 200 + 7] = 50.0 * (1.0 + 9.0 * rng.random::<f64>());
     }
-    e[12_345] = 5_000.0;
-    assert_eq!(clip_shocks(&mut e, 100.0, &mut Vec::new()), 1);
-    assert_eq!(e[12_345], SHOCK_RATIO * 50.0);
-    assert_eq!(e[207], 50.0);
+    e[12_345] = 50_000.0;
+    let before = e.clone();
+    let ceiling = CLIP_RATIO * crate::signal::quantile::kth_smallest(&[&before], before.len() / 2, &mut Vec::new());
+    clip_envelope(&mut e, &mut Vec::new());
+    assert!((0..100).all(|k| e[k * 200 + 7] == ceiling), "every impact at the ceiling {ceiling}");
+    assert_eq!(e[12_345], ceiling);
+    assert!(ceiling > 12.0 && ceiling < 16.0, "the ceiling is the noise's: {ceiling}");
+    assert!((0..e.len()).filter(|&i| before[i] <= ceiling).all(|i| e[i] == before[i]));
 }
 
 #[test]
