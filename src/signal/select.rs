@@ -152,12 +152,12 @@ impl SelectScratch {
 /// exceeds 20 times its median (13.9 times its mean) with probability
 /// 2⁻²⁰ ≈ 10⁻⁶: noise passes as it is, and so do the SES's noise statistics
 /// that the significance tests assume. What stands higher is clipped: a
-/// shock, whose flat spectrum
-/// would bury the train's lines, and the peaks of the fault's own impacts
-/// at positive SNR. A train clipped keeps its timing, so its lines stay,
-/// but not its impacts' strength scatter, whose random part would raise
-/// the SES floor about every line (the pedestal a strong train stands on),
-/// nor a strong train's dominance over a weaker one (two faults at once).
+/// shock, whose flat spectrum would bury the train's lines, and the peaks
+/// of the fault's own impacts at positive SNR. A train clipped keeps its
+/// timing, so its lines stay, but not its impacts' strength scatter, whose
+/// random part would raise the SES floor about every line (the pedestal a
+/// strong train stands on), nor a strong train's dominance over a weaker
+/// one (two faults at once).
 pub(crate) fn clip_envelope(env: &mut [f64], sort: &mut Vec<f64>) -> usize {
     let m = env.len();
     if m < 16 {
@@ -338,7 +338,6 @@ const RANK_MARGIN_DB: f64 = 0.5;
 /// The squared envelope spectrum's power of bins [lo, hi) of `spectrum`,
 /// in the first `usable` bins clear of aliasing, with the FFTs of length
 /// `len` in double precision.
-#[allow(clippy::too_many_arguments)]
 fn band_power_f64(spectrum: &[Complex<f64>], (lo, hi): (usize, usize), len: usize, planners: &Mutex<Planners>, sc: &mut SelectScratch) {
     let (inverse, forward) = sc.plans(len, planners);
     sc.buffer.clear();
@@ -367,7 +366,6 @@ fn band_power_f64(spectrum: &[Complex<f64>], (lo, hi): (usize, usize), len: usiz
 
 /// As [`band_power_f64`], with both FFTs in single precision (the squared
 /// envelope, its clipping and mean, and the power in double).
-#[allow(clippy::too_many_arguments)]
 fn band_power_f32(spectrum: &[Complex<f64>], (lo, hi): (usize, usize), len: usize, planners: &Mutex<Planners>, sc: &mut SelectScratch) {
     let (inverse, forward) = sc.plans32(len, planners);
     let r = &mut sc.single;
